@@ -3,10 +3,10 @@
 
 mod fmi_support;
 
+use fmi2_importer::{Options, Status};
 use fmi_support::*;
 use sma_actuator::fmi2::types::*;
 use sma_actuator::fmi2::variables::vr;
-use sma_actuator::importer::{Options, Status};
 use std::ptr;
 
 fn rejected(options: Options) -> Vec<String> {

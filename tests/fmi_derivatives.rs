@@ -3,9 +3,9 @@
 
 mod fmi_support;
 
+use fmi2_importer::{Instance, Status};
 use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
-use sma_actuator::importer::{Instance, Status};
 
 const INPUTS: [u32; 3] = [vr::VOLTAGE, vr::AMBIENT_TEMPERATURE, vr::LOAD_FORCE];
 

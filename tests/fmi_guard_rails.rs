@@ -10,10 +10,10 @@
 
 mod fmi_support;
 
+use fmi2_importer::{Instance, Status};
 use fmi_support::*;
 use sma_actuator::fmi2::types::fmi2LastSuccessfulTime;
 use sma_actuator::fmi2::variables::{vr, VARIABLES};
-use sma_actuator::importer::{Instance, Status};
 
 /// Every Real variable's value reference.
 fn all_reals() -> Vec<u32> {

@@ -3,11 +3,11 @@
 
 mod fmi_support;
 
+use fmi2_importer::{Options, Status};
 use fmi_support::*;
 use sma_actuator::fmi2::types::fmi2LastSuccessfulTime;
 use sma_actuator::fmi2::variables::{vr, Var, VARIABLES};
 use sma_actuator::fmi2::MODEL_DESCRIPTION_XML;
-use sma_actuator::importer::{Options, Status};
 
 #[test]
 fn version_platform_and_guid() {

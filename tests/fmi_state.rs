@@ -3,9 +3,9 @@
 
 mod fmi_support;
 
+use fmi2_importer::{Instance, Status};
 use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
-use sma_actuator::importer::{Instance, Status};
 
 /// Heats for 3 s so the state has history (a transformation under way).
 fn warmed(name: &str) -> Instance<'static> {

@@ -4,9 +4,9 @@
 
 mod fmi_support;
 
+use fmi2_importer::{Instance, Status};
 use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
-use sma_actuator::importer::{Instance, Status};
 
 /// The states an instance of this (synchronous) FMU can be driven into.
 const STATES: [&str; 6] = [

@@ -15,9 +15,9 @@
 
 mod fmi_support;
 
+use fmi2_importer::Status;
 use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
-use sma_actuator::importer::Status;
 use std::f64::consts::PI;
 use std::time::Instant;
 

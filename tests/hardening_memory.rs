@@ -10,10 +10,10 @@
 
 mod fmi_support;
 
+use fmi2_importer::{Options, Status};
 use fmi_support::*;
 use sma_actuator::fmi2::types::*;
 use sma_actuator::fmi2::variables::vr;
-use sma_actuator::importer::{Options, Status};
 
 fn cycles() -> u64 {
     std::env::var("SMA_MEMCHECK_CYCLES")

@@ -36,16 +36,16 @@
 
 mod fmi_support;
 
+use fmi2_importer::types::*;
+use fmi2_importer::Functions;
+use fmi_support::rng::SplitMix64;
 use fmi_support::{fmu, GUID, OUTPUTS};
 use libc::{c_char, c_void, size_t};
 use sma_actuator::fmi2::fmu_state::FmuState as StateBox;
 use sma_actuator::fmi2::instance::Instance as InstanceBox;
 use sma_actuator::fmi2::machine::Call;
-use sma_actuator::fmi2::types::*;
 use sma_actuator::fmi2::variables::{vr, LOG_CATEGORIES, VARIABLES};
 use sma_actuator::fmi2::Mode;
-use sma_actuator::importer::Functions;
-use sma_actuator::studies::sampling::SplitMix64;
 use std::collections::BTreeMap;
 use std::ffi::{CStr, CString};
 use std::fmt::Write as _;
@@ -2579,8 +2579,8 @@ fn reset_after_a_run_is_bit_identical_to_a_fresh_instance() {
 /// the get or the exit must fail with a message).
 #[test]
 fn extreme_finite_parameters_never_give_non_finite_outputs_with_ok() {
+    use fmi2_importer::Status;
     use fmi_support::initializing;
-    use sma_actuator::importer::Status;
     let observed: Vec<u32> = VARIABLES
         .iter()
         .filter(|v| v.type_name == "Real" && matches!(v.causality, "output" | "local"))
@@ -2627,7 +2627,7 @@ fn extreme_finite_parameters_never_give_non_finite_outputs_with_ok() {
 /// with fmi2OK.
 #[test]
 fn huge_directional_seed_never_gives_non_finite_with_ok() {
-    use sma_actuator::importer::Status;
+    use fmi2_importer::Status;
     let i = fmi_support::initializing("seed");
     match i.directional_derivative(&[vr::STRESS], &[vr::LOAD_FORCE], &[-f64::MAX]) {
         Ok(v) => assert!(v[0].is_finite(), "fmi2OK with dvUnknown = {}", v[0]),
@@ -2640,7 +2640,7 @@ fn huge_directional_seed_never_gives_non_finite_with_ok() {
 /// gives NaN with fmi2OK.
 #[test]
 fn huge_input_derivative_never_gives_non_finite_output_rates_with_ok() {
-    use sma_actuator::importer::Status;
+    use fmi2_importer::Status;
     let mut i = fmi_support::ready("rate");
     if i.set_real_input_derivatives(&[vr::LOAD_FORCE], &[1], &[f64::MAX]) != Status::Ok {
         return; // rejected: fine

@@ -16,10 +16,10 @@
 
 mod fmi_support;
 
+use fmi2_importer::{Instance, Status};
+use fmi_support::rng::SplitMix64;
 use fmi_support::*;
 use sma_actuator::fmi2::variables::{vr, VARIABLES};
-use sma_actuator::importer::{Instance, Status};
-use sma_actuator::studies::sampling::SplitMix64;
 
 const HEADER: usize = 36;
 

@@ -10,9 +10,9 @@
 
 mod fmi_support;
 
+use fmi2_importer::Status;
 use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
-use sma_actuator::importer::Status;
 use std::sync::Barrier;
 
 const VOLTS: [f64; 4] = [5.0, 6.0, 7.0, 8.0];

@@ -3,8 +3,10 @@
 
 #![allow(dead_code)] // each suite uses a part
 
+pub mod rng;
+
+use fmi2_importer::{Fmu, Instance, LogMessage, Status};
 use sma_actuator::fmi2::variables::vr;
-use sma_actuator::importer::{Fmu, Instance, LogMessage, Status};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
@@ -13,7 +15,8 @@ pub use sma_actuator::fmi2::GUID;
 /// The cdylib that `cargo test` built with this test binary: beside it in
 /// target/<profile>/deps (cargo does not copy it up to target/<profile> in a
 /// test build, so that copy may be stale), which follows CARGO_TARGET_DIR by
-/// construction; else target/<profile> of CARGO_TARGET_DIR or the manifest.
+/// construction; else target/<profile> (scripts/test.sh's fast-release, or
+/// debug, release) of CARGO_TARGET_DIR or the manifest.
 pub fn library_path() -> PathBuf {
     let name = "libsma_actuator.so";
     let exe = std::env::current_exe().expect("test binary path");
@@ -23,7 +26,7 @@ pub fn library_path() -> PathBuf {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
-    ["debug", "release"]
+    ["fast-release", "debug", "release"]
         .iter()
         .map(|p| target.join(p).join(name))
         .find(|p| p.exists())

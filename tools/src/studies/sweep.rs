@@ -6,9 +6,9 @@
 use super::correlation::spearman;
 use super::evaluate::{evaluate, Evaluation};
 use super::sampling::{unit_points, Design};
-use crate::physics::Parameters;
-use crate::protocol::Protocol;
 use rayon::prelude::*;
+use sma_actuator::physics::Parameters;
+use sma_actuator::protocol::Protocol;
 use std::f64::consts::PI;
 
 /// How many parameters the sweep varies.

@@ -5,10 +5,10 @@
 use super::files::{number, write_csv};
 use super::hierarchy::{run_study, HierarchyRow, HierarchyStudy, PAPER_N1, PAPER_N5};
 use super::plots::{levels_plot, LevelCurve};
-use crate::physics::params::MAX_LEVELS;
-use crate::physics::KELVIN_OFFSET;
-use crate::protocol::Protocol;
 use plotters::chart::SeriesLabelPosition;
+use sma_actuator::physics::params::MAX_LEVELS;
+use sma_actuator::physics::KELVIN_OFFSET;
+use sma_actuator::protocol::Protocol;
 use std::path::PathBuf;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;

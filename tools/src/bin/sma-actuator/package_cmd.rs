@@ -2,7 +2,7 @@
 
 use clap::Args;
 use sma_actuator::fmi2::{variables::VARIABLES, GUID, MODEL_DESCRIPTION_XML};
-use sma_actuator::package::{self, Contents};
+use sma_actuator_tools::package::{self, Contents};
 use std::error::Error;
 use std::path::{Path, PathBuf};
 

@@ -12,7 +12,7 @@
 //! Entries are deflated, named with `/` separators and stamped with the zip
 //! epoch (1980-01-01), so the same parts always give the same bytes.
 
-use crate::fmi2::variables::VariableSpec;
+use sma_actuator::fmi2::variables::VariableSpec;
 use std::fmt::Write as _;
 use std::io::{self, Cursor, Read, Seek, Write};
 use std::path::{Path, PathBuf};
@@ -20,7 +20,7 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipArchive, ZipWriter};
 
 /// The FMU's model identifier: the name of the binary and of the archive.
-pub use crate::fmi2::MODEL_IDENTIFIER;
+pub use sma_actuator::fmi2::MODEL_IDENTIFIER;
 
 /// The platform folder of the binary inside the archive.
 pub const PLATFORM: &str = "linux64";
@@ -328,7 +328,7 @@ mod tests {
 
     #[test]
     fn documentation_lists_variables_and_escapes() {
-        let vars = crate::fmi2::variables::VARIABLES;
+        let vars = sma_actuator::fmi2::variables::VARIABLES;
         let html = documentation_html(vars, "{g}", Some("<p>notes & more</p>"));
         for v in vars {
             assert!(

@@ -4,11 +4,11 @@
 //! then fmi2SetReal / fmi2DoStep / fmi2GetReal at each communication point.
 
 use crate::plant::{Plant, Res};
+use fmi2_importer::{self as importer, Instance, Options, Status};
 use sma_actuator::fmi2::variables::VARIABLES;
 use sma_actuator::fmi2::GUID;
-use sma_actuator::importer::{self, Instance, Options, Status};
-use sma_actuator::package;
 use sma_actuator::physics::{Outputs, Parameters};
+use sma_actuator_tools::package;
 use std::path::{Path, PathBuf};
 
 /// The outputs read after every step, in the order of [`Outputs`]' fields.

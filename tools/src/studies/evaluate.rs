@@ -2,9 +2,9 @@
 //! force, stroke and temperature over all cycles, and whether the run is
 //! usable (it finished and the wire stayed below the overheating limit).
 
-use crate::physics::{Actuator, ModelError, Parameters, KELVIN_OFFSET};
-use crate::protocol::{self, Protocol, Summary};
-use crate::solver::SolverConfig;
+use sma_actuator::physics::{Actuator, ModelError, Parameters, KELVIN_OFFSET};
+use sma_actuator::protocol::{self, Protocol, Summary};
+use sma_actuator::solver::SolverConfig;
 
 /// The wire temperature above which a sample counts as failed (K): 200 °C,
 /// over a hundred kelvin past A_f (87.5 °C). A design that gets there is

@@ -3,9 +3,9 @@
 
 use sma_actuator::physics::Parameters;
 use sma_actuator::protocol::Protocol;
-use sma_actuator::studies::hierarchy::run_study;
-use sma_actuator::studies::hierarchy_command::check_constraints;
-use sma_actuator::studies::{evaluate, run_hierarchy_command, HierarchyArgs, HierarchyStudy};
+use sma_actuator_tools::studies::hierarchy::run_study;
+use sma_actuator_tools::studies::hierarchy_command::check_constraints;
+use sma_actuator_tools::studies::{evaluate, run_hierarchy_command, HierarchyArgs, HierarchyStudy};
 
 const RTOL: f64 = 1e-8;
 

@@ -4,8 +4,10 @@
 //! (same tolerance) and against rtol 1e-8 (same grid), on every 10th sample.
 
 use rayon::prelude::*;
-use sma_actuator::studies::evaluate;
-use sma_actuator::studies::sweep::{design_points, run_sweep, setup, SweepConfig, FACTOR_COUNT};
+use sma_actuator_tools::studies::evaluate;
+use sma_actuator_tools::studies::sweep::{
+    design_points, run_sweep, setup, SweepConfig, FACTOR_COUNT,
+};
 use std::time::Instant;
 
 /// Every how many samples the accuracy check takes one.

@@ -3,8 +3,8 @@
 
 use sma_actuator::physics::Parameters;
 use sma_actuator::protocol::Protocol;
-use sma_actuator::studies::sweep::{correlations, run_sweep, SweepConfig, FACTORS};
-use sma_actuator::studies::{evaluate, run_sweep_command, Status, SweepArgs, OVERHEAT_LIMIT};
+use sma_actuator_tools::studies::sweep::{correlations, run_sweep, SweepConfig, FACTORS};
+use sma_actuator_tools::studies::{evaluate, run_sweep_command, Status, SweepArgs, OVERHEAT_LIMIT};
 
 fn small(samples: usize, seed: u64) -> SweepConfig {
     SweepConfig {
@@ -14,7 +14,10 @@ fn small(samples: usize, seed: u64) -> SweepConfig {
     }
 }
 
-fn on_threads(threads: usize, config: &SweepConfig) -> Vec<sma_actuator::studies::SweepSample> {
+fn on_threads(
+    threads: usize,
+    config: &SweepConfig,
+) -> Vec<sma_actuator_tools::studies::SweepSample> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -70,7 +73,7 @@ fn the_command_writes_every_sample_and_the_figures() {
     let args = SweepArgs {
         samples: 12,
         seed: 3,
-        design: sma_actuator::studies::sampling::Design::Uniform,
+        design: sma_actuator_tools::studies::sampling::Design::Uniform,
         relative_tolerance: 1e-6,
         output_step: 0.1,
         threads: 2,

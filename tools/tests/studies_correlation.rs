@@ -1,9 +1,9 @@
 //! The rank correlation and the sampling behind the sweep, on data small
 //! enough to check by hand.
 
-use sma_actuator::studies::correlation::{pearson, ranks, spearman};
-use sma_actuator::studies::sampling::{unit_points, Design};
-use sma_actuator::studies::sweep::{design_points, SweepConfig, FACTORS};
+use sma_actuator_tools::studies::correlation::{pearson, ranks, spearman};
+use sma_actuator_tools::studies::sampling::{unit_points, Design};
+use sma_actuator_tools::studies::sweep::{design_points, SweepConfig, FACTORS};
 
 #[test]
 fn tied_values_share_the_mean_of_their_ranks() {

@@ -1,6 +1,6 @@
 //! `sma-actuator`: run the paper's experiment on the SMA bipennate actuator
 //! model (natively or through its FMU), package the FMU, and rerun the
-//! paper's two studies (their commands live in `sma_actuator::studies`).
+//! paper's two studies (their commands live in `sma_actuator_tools::studies`).
 
 mod csv_out;
 mod fmu_plant;
@@ -13,7 +13,7 @@ mod simulate;
 mod table;
 
 use clap::{Parser, Subcommand};
-use sma_actuator::studies;
+use sma_actuator_tools::studies;
 use std::process::ExitCode;
 
 /// SMA bipennate actuator: simulate the paper's protocol, package the FMU.

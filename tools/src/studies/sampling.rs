@@ -98,6 +98,32 @@ mod tests {
     }
 
     #[test]
+    fn splitmix_gives_the_stream_the_fmu_fuzzers_copy() {
+        // The same values are pinned for the FMU tests' copy of this
+        // generator (tests/support_rng.rs at the workspace root).
+        let first = |seed| {
+            let mut r = SplitMix64::new(seed);
+            [r.next_u64(), r.next_u64(), r.next_u64()]
+        };
+        assert_eq!(
+            first(0x5eed),
+            [
+                0x09F1_FD9D_03F0_A9B4,
+                0x5532_7416_1BBF_8475,
+                0x5D5B_CA46_96B3_43B3
+            ]
+        );
+        assert_eq!(
+            first(0x5eed_0005),
+            [
+                0x7060_FF71_0DF8_D712,
+                0x0BBF_5CB9_7CC9_09B5,
+                0xFE0E_E17C_9A99_BEA6
+            ]
+        );
+    }
+
+    #[test]
     fn latin_hypercube_fills_every_stratum_once() {
         let n = 50;
         let points: Vec<[f64; 3]> = unit_points(Design::Lhs, n, 7);

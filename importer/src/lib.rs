@@ -1,26 +1,31 @@
 //! A small safe FMI 2.0 Co-Simulation importer over `libloading`: loads an
 //! FMU binary (`.so`), resolves all 34 functions, and drives instances as an
 //! importer would, collecting the FMU's log messages for inspection. Used by
-//! the CLI (`simulate --fmu`) and the integration tests.
+//! the `sma-actuator` CLI (`simulate --fmu`) and the FMU's integration
+//! tests; it knows nothing of the FMU it loads (its C types are its own,
+//! [`types`]).
 //!
 //! The logger callback. FMI's logger is variadic (printf-like), and stable
 //! Rust cannot define variadic functions, so the callback is defined with
 //! the five fixed parameters and passed as the variadic type. This is sound
 //! for a caller that passes no variadic arguments on the x86_64 System V and
 //! AArch64 (Linux) calling conventions, where the fixed arguments travel in
-//! the same registers either way. This FMU formats its messages itself and
-//! never passes any; for other FMUs the `%` directives stay unexpanded.
+//! the same registers either way. The sma-actuator FMU formats its messages
+//! itself and never passes any; for other FMUs the `%` directives stay
+//! unexpanded.
 
 // The C names of the FMI headers (fmi2OK, ...) are kept.
 #![allow(non_upper_case_globals)]
 
-use crate::fmi2::types::*;
+pub mod types;
+
 use libc::{c_char, c_void, size_t};
 use libloading::Library;
 use std::ffi::{CStr, CString};
 use std::path::Path;
 use std::ptr;
 use std::sync::{Arc, Mutex};
+use types::*;
 
 /// A status returned by the FMU.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,13 +79,6 @@ macro_rules! functions {
                 Ok(Self {
                     $($name: *lib.get(concat!(stringify!($name), "\0").as_bytes())?,)*
                 })
-            }
-
-            /// This crate's own exports: compiles only if all 34 have the
-            /// signatures the importer expects.
-            #[cfg(test)]
-            fn of_this_crate() -> Self {
-                Self { $($name: crate::fmi2::ffi::$name,)* }
             }
         }
     };
@@ -679,16 +677,5 @@ impl Instance<'_> {
 impl Drop for Instance<'_> {
     fn drop(&mut self) {
         unsafe { (self.fmu.functions.fmi2FreeInstance)(self.component) }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_exports_have_the_imported_signatures() {
-        let f = Functions::of_this_crate();
-        assert_eq!(unsafe { text((f.fmi2GetVersion)()) }, "2.0");
     }
 }
