@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Call-sequence fuzzing of the FMU's C API (tests/hardening_sequences.rs):
 # N seeded random sequences (default 100000) of up to 40 calls of all 34
-# fmi2 functions, in release, on all cores; prints the figures (sequences,
-# calls, bad calls tried by kind, statuses by function) and every kind of
-# failure found, then fails if there was any.
+# fmi2 functions, in release code (the fast-release profile: no LTO), on
+# all cores; prints the figures (sequences, calls, bad calls tried by kind,
+# statuses by function) and every kind of failure found, then fails if
+# there was any.
 #
 #   scripts/fuzz.sh [N] [SEED]
 #
 # Replay one failing sequence: SMA_FUZZ_ONLY=k SMA_FUZZ_VERBOSE=1
-#   cargo test --release --test hardening_sequences random -- --nocapture
+#   cargo test -p sma-actuator --profile fast-release --test hardening_sequences random -- --nocapture
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,5 +20,5 @@ if [ -n "${2:-}" ]; then
     export SMA_FUZZ_SEED="$2"
 fi
 start=$(date +%s)
-cargo test --release --test hardening_sequences random_call_sequences -- --nocapture --test-threads=1
+cargo test -p sma-actuator --profile fast-release --test hardening_sequences random_call_sequences -- --nocapture --test-threads=1
 echo "fuzz: $n sequences in $(( $(date +%s) - start )) s (build included)"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The main job: build the crate, package the FMU, and run the paper's 7 V
-# two-cycle protocol through the .fmu (loaded as an importer loads it),
-# printing the per-cycle table beside the paper's figures. Then once more
-# natively with the preset that uses the paper's measured resistance.
+# The main job: build the FMU and the CLI, package the FMU, and run the
+# paper's 7 V two-cycle protocol through the .fmu (loaded as an importer
+# loads it), printing the per-cycle table beside the paper's figures. Then
+# once more natively with the preset that uses the paper's measured resistance.
 #
 # Outputs: target/fmu/SmaBipennateActuator.fmu, out/*.csv, out/*.png.
 set -euo pipefail
@@ -11,7 +11,8 @@ cd "$(dirname "$0")/.."
 target="${CARGO_TARGET_DIR:-target}"
 fmu=target/fmu/SmaBipennateActuator.fmu
 
-# One build gives both the bin and the cdylib (the FMU's binary).
+# One build at the root gives both the CLI (tools/) and the cdylib (the
+# FMU's binary): the workspace's default members.
 cargo build --release
 bin="$target/release/sma-actuator"
 

@@ -14,10 +14,13 @@ step "cargo fmt --check"
 cargo fmt --all -- --check
 
 step "cargo clippy"
-cargo clippy --all-targets -- -D warnings
+cargo clippy --workspace --all-targets -- -D warnings
 
-step "cargo test --release"
-cargo test --release
+# Release code without LTO (Cargo.toml's fast-release profile): the same
+# results, a fraction of the build time. Only the shipped .so and CLI below
+# are built with full LTO.
+step "cargo test --workspace --profile fast-release"
+cargo test --workspace --profile fast-release
 
 step "hardening slices: seeded call-sequence fuzzing, valgrind memcheck"
 bash scripts/fuzz.sh 10000

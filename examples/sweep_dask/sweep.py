@@ -39,7 +39,7 @@ DEG = math.pi / 180.0
 MASK = (1 << 64) - 1
 
 # ------------------------------------------------------------ the factors
-# As src/studies/sweep.rs: (FMU name or "voltage", symbol, CSV column of the
+# As tools/src/studies/sweep.rs: (FMU name or "voltage", symbol, CSV column of the
 # native sweep.csv, display scale from SI, lo, hi (SI), integer).
 FACTORS = [
     ("voltage", "V_in", "voltage_V", 1.0, 4.0, 10.0, False),
@@ -54,11 +54,11 @@ FACTORS = [
 ON_TIME, OFF_TIME, CYCLES, STOP_TIME = 10.0, 15.0, 2, 50.0
 
 #: A sample is usable when the wire stayed at or below this (K), as the
-#: native sweep's OVERHEAT_LIMIT (src/studies/evaluate.rs).
+#: native sweep's OVERHEAT_LIMIT (tools/src/studies/evaluate.rs).
 OVERHEAT_LIMIT = 200.0 + KELVIN
 
 
-# --------------------------------------------- sampling (src/studies/sampling.rs)
+# --------------------------------------------- sampling (tools/src/studies/sampling.rs)
 
 class SplitMix64:
     """The native sweep's generator, bit for bit."""
@@ -145,7 +145,7 @@ def native_points(shown, seed, design):
     return [[y / f[3] for f, y in zip(FACTORS, row)] for row in shown], False
 
 
-# ------------------------------------------ one run (src/studies/evaluate.rs)
+# ------------------------------------------ one run (tools/src/studies/evaluate.rs)
 
 def protocol_grid(step):
     """Protocol::grid(): every multiple of the step and every switch time."""

@@ -5,8 +5,11 @@ use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_sma-actuator");
 
+/// From the workspace root, where the README runs it (`package` finds
+/// docs/modelling.md there).
 fn run(args: &[&str]) -> Output {
     Command::new(BIN)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
         .args(args)
         .output()
         .expect("the binary runs")
