@@ -3,7 +3,7 @@
 
 use super::bipennate::NoEquilibrium;
 use super::kinetics::{Branch, Kinetics};
-use super::model::{InputTrack, Inputs, Model, Point, State, STRESS_SCALE};
+use super::model::{slot, state, InputTrack, Inputs, Model, Point, State, STRESS_SCALE};
 use super::params::{ParameterError, Parameters};
 use crate::solver::{Outcome, Radau5, SolverConfig, SolverError, Stats};
 use serde::{Deserialize, Serialize};
@@ -176,7 +176,7 @@ impl Actuator {
             },
         };
         let t0 = params.ambient_temperature;
-        let state = State::new(t0, params.initial_stress() / STRESS_SCALE, 0.0, 0.0);
+        let state = state(t0, params.initial_stress() / STRESS_SCALE, 0.0, 0.0);
         let mut a = Self {
             params,
             model: Model::new(&params, track),
@@ -379,9 +379,10 @@ impl Actuator {
     pub fn energy(&self) -> EnergyBalance {
         let xi = self.point_now().fraction.xi;
         EnergyBalance {
-            electrical: self.state[2],
-            convective: self.state[3],
-            sensible: self.model.wire.heat_capacity * (self.state[0] - self.initial.0),
+            electrical: self.state[slot::ELECTRICAL_ENERGY],
+            convective: self.state[slot::CONVECTIVE_ENERGY],
+            sensible: self.model.wire.heat_capacity
+                * (self.state[slot::TEMPERATURE] - self.initial.0),
             latent: -self.model.wire.latent * (xi - self.initial.1),
         }
     }
@@ -394,12 +395,12 @@ impl Actuator {
     }
 
     fn outputs_of(&self, p: &Point) -> Outputs {
-        let sigma = self.state[1] * STRESS_SCALE;
+        let sigma = self.state[slot::STRESS] * STRESS_SCALE;
         let [a_s, a_f, m_s, m_f] = self.model.transformation.modified_temperatures(sigma);
         Outputs {
             muscle_force: self.model.geometry.muscle_force(sigma, p.closure.stroke),
             stroke: p.closure.stroke,
-            wire_temperature: self.state[0],
+            wire_temperature: self.state[slot::TEMPERATURE],
             stress: sigma,
             strain: p.closure.strain,
             martensite_fraction: p.fraction.xi,
@@ -438,7 +439,7 @@ impl Actuator {
         };
         let e = self.model.law.modulus(xi);
         let geo = self.model.geometry;
-        let sigma0 = self.state[1] * STRESS_SCALE;
+        let sigma0 = self.state[slot::STRESS] * STRESS_SCALE;
         let eps0 = geo.close(sigma0, e, old_load).map_err(fail)?.strain;
         let mut sigma = sigma0;
         for _ in 0..50 {
@@ -448,7 +449,7 @@ impl Actuator {
             sigma -= step;
             // Relative to the stress scale, not to σ itself, which may pass 0.
             if step.abs() <= 1e-13 * sigma.abs().max(sigma0.abs()).max(STRESS_SCALE) {
-                self.state[1] = sigma / STRESS_SCALE;
+                self.state[slot::STRESS] = sigma / STRESS_SCALE;
                 return Ok(());
             }
         }

@@ -18,8 +18,39 @@ use serde::{Deserialize, Serialize};
 /// Pa per unit of the stress state.
 pub const STRESS_SCALE: f64 = 1e6;
 
-/// The continuous state vector.
+/// The continuous state vector; [`slot`] names its components.
 pub type State = SVector<f64, 4>;
+
+/// Where each quantity sits in [`State`].
+pub mod slot {
+    /// Wire temperature T (K).
+    pub const TEMPERATURE: usize = 0;
+    /// Wire stress σ, in units of [`STRESS_SCALE`](super::STRESS_SCALE) Pa.
+    pub const STRESS: usize = 1;
+    /// Electrical energy delivered, E_el (J).
+    pub const ELECTRICAL_ENERGY: usize = 2;
+    /// Convective energy lost, E_conv (J).
+    pub const CONVECTIVE_ENERGY: usize = 3;
+}
+
+/// The state from its components (T in K, σ in units of [`STRESS_SCALE`] Pa,
+/// E_el and E_conv in J).
+#[inline]
+pub fn state(
+    temperature: f64,
+    stress: f64,
+    electrical_energy: f64,
+    convective_energy: f64,
+) -> State {
+    // `State::new` takes the components in index order.
+    const _: () = assert!(
+        slot::TEMPERATURE == 0
+            && slot::STRESS == 1
+            && slot::ELECTRICAL_ENERGY == 2
+            && slot::CONVECTIVE_ENERGY == 3
+    );
+    State::new(temperature, stress, electrical_energy, convective_energy)
+}
 
 /// Inputs that may change at any time.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -101,7 +132,7 @@ impl Model {
     /// Evaluates the model on a given kinetic branch.
     pub fn point_on(&self, kin: &Kinetics, t: f64, y: &State) -> Result<Point, NoEquilibrium> {
         let u = self.inputs.at(t);
-        let (temp, sigma) = (y[0], y[1] * STRESS_SCALE);
+        let (temp, sigma) = (y[slot::TEMPERATURE], y[slot::STRESS] * STRESS_SCALE);
         let fraction = kin.fraction(&self.transformation, temp, sigma);
         let xi = fraction.xi;
         let modulus = self.law.modulus(xi);
@@ -173,24 +204,25 @@ impl Model {
         crossed: Option<usize>,
     ) -> Result<Kinetics, NoEquilibrium> {
         let xi = self.point(t, y)?.fraction.xi;
-        let frozen = Kinetics::enter(Branch::None, &self.transformation, y[0], 0.0, xi);
+        let temp = y[slot::TEMPERATURE];
+        let frozen = Kinetics::enter(Branch::None, &self.transformation, temp, 0.0, xi);
         let p = self.point_on(&frozen, t, y)?;
-        let sigma = y[1] * STRESS_SCALE;
+        let sigma = y[slot::STRESS] * STRESS_SCALE;
         let tr = &self.transformation;
         let branch = kinetics::active_branch(
             self.kinetics.branch,
             crossed,
             xi,
             [
-                tr.reverse_angle(y[0], sigma),
+                tr.reverse_angle(temp, sigma),
                 tr.reverse_angle_rate(p.t_dot, p.sigma_dot),
             ],
             [
-                tr.forward_angle(y[0], sigma),
+                tr.forward_angle(temp, sigma),
                 tr.forward_angle_rate(p.t_dot, p.sigma_dot),
             ],
         );
-        Ok(Kinetics::enter(branch, tr, y[0], sigma, xi))
+        Ok(Kinetics::enter(branch, tr, temp, sigma, xi))
     }
 
     /// The two switching functions on the current branch. On an active branch
@@ -204,11 +236,11 @@ impl Model {
             return [f64::NAN; 2];
         };
         let tr = &self.transformation;
-        let sigma = y[1] * STRESS_SCALE;
+        let (temp, sigma) = (y[slot::TEMPERATURE], y[slot::STRESS] * STRESS_SCALE);
         let xi = p.fraction.xi;
-        let phi_a = tr.reverse_angle(y[0], sigma);
+        let phi_a = tr.reverse_angle(temp, sigma);
         let phi_a_dot = tr.reverse_angle_rate(p.t_dot, p.sigma_dot);
-        let phi_m = tr.forward_angle(y[0], sigma);
+        let phi_m = tr.forward_angle(temp, sigma);
         let phi_m_dot = tr.forward_angle_rate(p.t_dot, p.sigma_dot);
         let branch = self.kinetics.branch;
         [
@@ -229,12 +261,12 @@ impl Model {
 impl OdeSystem<4> for Model {
     fn rhs(&self, t: f64, y: &State) -> State {
         match self.point(t, y) {
-            Ok(p) => State::new(
+            Ok(p) => state(
                 p.t_dot,
                 p.sigma_dot / STRESS_SCALE,
                 p.power,
                 self.wire
-                    .convective_loss(y[0], p.inputs.ambient_temperature),
+                    .convective_loss(y[slot::TEMPERATURE], p.inputs.ambient_temperature),
             ),
             Err(NoEquilibrium) => State::repeat(f64::NAN),
         }

@@ -1,0 +1,137 @@
+//! The solver's state and its public settings and counters; the step lives
+//! in `step` and the files it calls.
+
+use super::dense::Collocation;
+use super::tolerances::Derived;
+use crate::solver::{OdeSystem, SolverConfig, SolverError, Stats};
+use nalgebra::{Complex, SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+/// A 3-stage Radau IIA (order 5) integrator for stiff systems of size `N`.
+///
+/// Keeps its step size, Jacobian and LU factors between [`integrate`] calls,
+/// so integrating many short equal intervals is cheap. The whole state is
+/// `Clone + Serialize + Deserialize`: a copy (or a serde round trip with exact
+/// float formatting) continues bit-identically.
+///
+/// Tolerances are transformed as in RADAU5 (`0.1·rtol^(2/3)` on the embedded
+/// error estimate), so the achieved accuracy is of the order of `rtol`.
+///
+/// If `integrate` is called with a `(t, y)` other than where the previous call
+/// left off, the solver drops only its Newton predictor; call [`restart`] after
+/// input jumps or discrete-state switches of the system.
+///
+/// [`integrate`]: Radau5::integrate
+/// [`restart`]: Radau5::restart
+// The fields and their order are the serialised form (FMU states): keep them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Radau5<const N: usize> {
+    pub(super) config: SolverConfig,
+    pub(super) derived: Derived,
+    /// Step size the controller wants next; 0 = unknown (guess it).
+    pub(super) h_cand: f64,
+    /// No step accepted since the last restart.
+    pub(super) first: bool,
+    /// The previous attempt was rejected (limits the next growth).
+    pub(super) reject: bool,
+    /// Last accepted step and its error, for Gustafsson's controller (h_acc = 0: none).
+    pub(super) h_acc: f64,
+    pub(super) err_acc: f64,
+    /// Newton contraction estimate θ/(1−θ), carried across steps (RADAU5's
+    /// `FACCON`; the serialised name).
+    #[serde(rename = "faccon")]
+    pub(super) contraction: f64,
+    pub(super) jac: SMatrix<f64, N, N>,
+    /// `jac` may serve the next step (it converged fast enough with it).
+    pub(super) jac_ok: bool,
+    /// LU factors of `U1/h·I − J` and `(ALPH + i BETA)/h·I − J` for `h = lu_h`.
+    pub(super) e1: SMatrix<f64, N, N>,
+    pub(super) e1_piv: SVector<usize, N>,
+    pub(super) e2: SMatrix<Complex<f64>, N, N>,
+    pub(super) e2_piv: SVector<usize, N>,
+    pub(super) lu_h: f64,
+    pub(super) lu_ok: bool,
+    pub(super) poly: Collocation<N>,
+    /// `poly` ends at `(end_t, end_y)` and may predict the next step.
+    pub(super) poly_ok: bool,
+    pub(super) end_t: f64,
+    pub(super) end_y: SVector<f64, N>,
+    pub(super) stats: Stats,
+}
+
+impl<const N: usize> Radau5<N> {
+    /// A solver with the given settings and no history.
+    pub fn new(config: SolverConfig) -> Self {
+        Self {
+            config,
+            derived: Derived::new(&config),
+            h_cand: 0.0,
+            first: true,
+            reject: false,
+            h_acc: 0.0,
+            err_acc: 0.0,
+            contraction: 1.0,
+            jac: SMatrix::zeros(),
+            jac_ok: false,
+            e1: SMatrix::zeros(),
+            e1_piv: SVector::zeros(),
+            e2: SMatrix::zeros(),
+            e2_piv: SVector::zeros(),
+            lu_h: 0.0,
+            lu_ok: false,
+            poly: Collocation::zeros(),
+            poly_ok: false,
+            end_t: 0.0,
+            end_y: SVector::zeros(),
+            stats: Stats::default(),
+        }
+    }
+
+    /// The settings in use.
+    pub fn config(&self) -> &SolverConfig {
+        &self.config
+    }
+
+    /// Replaces the settings and [`restart`](Self::restart)s.
+    pub fn set_config(&mut self, config: SolverConfig) {
+        self.config = config;
+        self.derived = Derived::new(&config);
+        self.restart();
+    }
+
+    /// Forget step-size history and cached Jacobian/LU: call after an input
+    /// jump or a switch of the system's discrete state. Counters are kept.
+    pub fn restart(&mut self) {
+        self.h_cand = 0.0;
+        self.first = true;
+        self.reject = false;
+        self.h_acc = 0.0;
+        self.err_acc = 0.0;
+        self.contraction = 1.0;
+        self.jac_ok = false;
+        self.lu_ok = false;
+        self.poly_ok = false;
+    }
+
+    /// Counters since creation.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// `f(t, y)`, counted and checked.
+    #[inline]
+    pub(super) fn eval<S: OdeSystem<N>>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        y: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, SolverError> {
+        self.stats.rhs_evals += 1;
+        let f = sys.rhs(t, y);
+        if f.iter().all(|v| v.is_finite()) {
+            Ok(f)
+        } else {
+            Err(SolverError::NonFinite { t })
+        }
+    }
+}
