@@ -52,5 +52,6 @@ pub(super) struct Run<const N: usize> {
     /// The Jacobian was evaluated at the current step's start (RADAU5's
     /// `CALJAC`): a failure then shrinks `h` without a new one.
     pub(super) fresh_jac: bool,
+    /// Consecutive failed attempts since the last converged Newton iteration.
     pub(super) fails: Failures,
 }
