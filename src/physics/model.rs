@@ -3,9 +3,9 @@
 //! Continuous state y = [T (K), σ (MPa), E_el (J), E_conv (J)]: the wire
 //! temperature, the wire stress (in MPa so that one tolerance fits every
 //! component) and two quadratures, the electrical energy in and the
-//! convective energy out, for the energy balance (indexed by the constants
-//! of [`slot`]). ξ, Δx and ε are algebraic
-//! (see `kinetics` and `bipennate`) and are recomputed exactly from y.
+//! convective energy out, for the energy balance; [`slot`] names the
+//! indices. ξ, Δx and ε are algebraic (see `kinetics` and `bipennate`) and
+//! are recomputed exactly from y.
 
 use super::bipennate::{Bipennate, Closure, NoEquilibrium};
 use super::constitutive::Constitutive;
