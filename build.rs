@@ -4,8 +4,12 @@
 //! - `variables.rs`: the Rust variable table (included by src/fmi2/variables.rs),
 //! - `modelDescription.xml`: generated with quick-xml,
 //!
-//! both carrying the same GUID, a hash of the parsed interface.
+//! both carrying the same GUID, a hash of the parsed interface, and
+//! - `parameters.rs`: the model's parameter table (included by
+//!   src/physics/params.rs), from the variables with a `physics` table.
 
+#[path = "modelDescription/codegen/physics.rs"]
+mod physics;
 #[path = "modelDescription/codegen/rust.rs"]
 mod rust;
 #[path = "modelDescription/codegen/spec.rs"]
@@ -35,6 +39,9 @@ fn main() {
         &out.join("variables.rs"),
         &rust::variable_table(&interface, &guid),
     );
+    let parameters =
+        physics::parameter_table(&interface).unwrap_or_else(|e| panic!("{SOURCE}: {e}"));
+    write(&out.join("parameters.rs"), &parameters);
 }
 
 fn write(path: &std::path::Path, text: &str) {

@@ -128,3 +128,213 @@ fn a_restored_actuator_is_checked_against_its_parameters() {
     let forged: Actuator = serde_json::from_value(json).unwrap();
     assert!(forged.check().is_err());
 }
+
+// ---- parameters declared once (modelDescription/variables.toml)
+
+use sma_actuator::physics::params::{
+    default_levels, Field, ParameterSpec, LEVEL_NAMES, MAX_LEVELS, PARAMETERS,
+};
+use sma_actuator::physics::KELVIN_OFFSET;
+use std::f64::consts::PI;
+
+/// The declared starts are Table 1 of the paper as computed in f64.
+#[test]
+fn table1_is_table_1_of_the_paper() {
+    let p = Parameters::table1();
+    let degrees = |d: f64| d * PI / 180.0;
+    let celsius = |c: f64| c + KELVIN_OFFSET;
+    let expected = [
+        ("pennation_angle", degrees(40.0)),
+        ("max_recoverable_strain", 0.04),
+        ("wire_diameter", 0.51e-3),
+        ("wire_length", 83e-3),
+        ("spring_predisplacement", 85e-3),
+        ("spring_stiffness", 584.0),
+        ("density", 6450.0),
+        ("specific_heat", 836.8),
+        ("convection_coefficient", 70.0),
+        ("latent_heat", 24e3),
+        ("ambient_temperature", celsius(25.0)),
+        ("thermal_expansion_factor", 0.55e6),
+        ("austenite_modulus", 75e9),
+        ("martensite_modulus", 28e9),
+        ("austenite_stress_slope", 10e6),
+        ("martensite_stress_slope", 10e6),
+        ("austenite_start", celsius(82.9)),
+        ("austenite_finish", celsius(87.5)),
+        ("martensite_start", celsius(57.9)),
+        ("martensite_finish", celsius(47.5)),
+        ("austenite_resistivity", 100e-8),
+        ("martensite_resistivity", 80e-8),
+    ];
+    let mut reals = p.reals().to_vec();
+    reals.sort_by_key(|(name, _)| *name);
+    let mut expected = expected.to_vec();
+    expected.sort_by_key(|(name, _)| *name);
+    assert_eq!(reals, expected);
+    assert_eq!((p.branches, p.hierarchy_levels), (12, 1));
+    // Each upper level: a bipennate pair at 40° as long as the level below
+    // projects on its line of action.
+    assert_eq!(p.levels, default_levels(p.wire_length, p.pennation_angle));
+    assert_eq!(p, Parameters::default());
+}
+
+/// One entry per parameter, each with a finite range holding its Table 1
+/// value, and the value is the field's.
+#[test]
+fn every_parameter_is_declared_once_with_a_range_and_its_default() {
+    let p = Parameters::table1();
+    let mut names: Vec<_> = PARAMETERS.iter().map(|s| s.name).collect();
+    names.sort_unstable();
+    names.dedup();
+    assert_eq!(names.len(), PARAMETERS.len(), "a name declared twice");
+    // 22 reals, branches, hierarchy_levels, 3 per upper level.
+    assert_eq!(PARAMETERS.len(), 22 + 2 + 3 * (MAX_LEVELS - 1));
+    for s in PARAMETERS {
+        let (lo, hi) = s.range;
+        assert!(lo.is_finite() && hi.is_finite() && lo <= hi, "{}", s.name);
+        assert!((lo..=hi).contains(&s.default), "{}", s.name);
+        assert_eq!(s.value(&p).to_bits(), s.default.to_bits(), "{}", s.name);
+        assert!(!s.unit.is_empty(), "{}", s.name);
+        if let Field::Count { .. } = s.field {
+            assert_eq!(
+                (lo.fract(), hi.fract(), s.unit),
+                (0.0, 0.0, "1"),
+                "{}",
+                s.name
+            );
+        }
+    }
+    for (name, value) in p.reals() {
+        let spec = ParameterSpec::named(name).expect("every real is declared");
+        assert_eq!(spec.value(&p), value, "{name}");
+    }
+    let levels = ParameterSpec::named("hierarchy_levels").unwrap();
+    assert_eq!(levels.range, (1.0, MAX_LEVELS as f64));
+}
+
+/// Setting a parameter by its name changes its own field and no other,
+/// and reads back; the upper levels' names are those of their fields.
+#[test]
+fn the_table_round_trips_set_and_get() {
+    let table1 = Parameters::table1();
+    for s in PARAMETERS {
+        let (lo, hi) = s.range;
+        let value = match s.field {
+            Field::Count { .. } => (s.default + 1.0).min(hi),
+            Field::Real { .. } => lo + 0.375 * (hi - lo),
+        };
+        assert_ne!(value, s.default, "{}", s.name);
+        let mut p = table1;
+        p.set(s.name, value).unwrap();
+        assert_eq!(s.value(&p), value, "{}", s.name);
+        for other in PARAMETERS.iter().filter(|o| o.name != s.name) {
+            assert_eq!(
+                other.value(&p),
+                other.value(&table1),
+                "{} moved {}",
+                s.name,
+                other.name
+            );
+        }
+    }
+    for (i, names) in LEVEL_NAMES.iter().enumerate() {
+        let mut p = Parameters::table1();
+        p.set(names[0], 7.0).unwrap();
+        p.set(names[1], 0.5).unwrap();
+        p.set(names[2], 0.25).unwrap();
+        assert_eq!(p.levels[i].branches, 7);
+        assert_eq!(p.levels[i].pennation_angle, 0.5);
+        assert_eq!(p.levels[i].branch_length, 0.25);
+        for name in names {
+            assert_eq!(
+                ParameterSpec::named(name).unwrap().level,
+                Some(i as u32 + 2)
+            );
+        }
+    }
+}
+
+/// A value in use beyond its declared range is rejected by name; an upper
+/// level's parameters only while that level is in use.
+#[test]
+fn a_value_beyond_its_range_is_rejected_by_name() {
+    for s in PARAMETERS {
+        let (lo, hi) = s.range;
+        for outside in [hi + hi.abs() + 1.0, lo - lo.abs() - 1.0] {
+            let mut p = Parameters::table1();
+            p.hierarchy_levels = MAX_LEVELS as u32;
+            match s.field {
+                Field::Real { slot, .. } => *slot(&mut p) = outside,
+                Field::Count { slot, .. } if outside >= 0.0 => {
+                    assert!(
+                        Parameters::table1().set(s.name, outside).is_err(),
+                        "{}",
+                        s.name
+                    );
+                    *slot(&mut p) = outside as u32;
+                }
+                Field::Count { .. } => continue,
+            }
+            let err = p.validated().expect_err(s.name);
+            assert_eq!(err.name, s.name, "{outside}: {err}");
+            if s.level.is_some() {
+                p.hierarchy_levels = 1;
+                assert!(p.validated().is_ok(), "{} is not in use", s.name);
+            }
+        }
+    }
+}
+
+/// The interface checks build.rs runs: a model parameter without a range
+/// (or with a start outside it) stops the build with a message naming it.
+#[allow(dead_code)]
+#[path = "../modelDescription/codegen/spec.rs"]
+mod spec;
+
+fn interface_check(physics: serde_json::Value) -> Result<(), String> {
+    let interface = serde_json::json!({
+        "model": {"model_name": "M", "model_identifier": "M", "description": "d",
+                  "author": "a", "license": "MIT"},
+        "default_experiment": {"start_time": 0.0, "stop_time": 1.0, "tolerance": 1e-6,
+                               "step_size": 0.1},
+        "log_category": [],
+        "unit": [{"name": "m", "base": {"m": 1}}],
+        "variable": [{"name": "wire_length", "vr": 1, "type": "Real",
+                      "causality": "parameter", "variability": "fixed", "initial": "exact",
+                      "start": 0.083, "unit": "m", "description": "l0", "physics": physics}],
+    });
+    let interface: spec::Interface = serde_json::from_value(interface).unwrap();
+    interface.validate()
+}
+
+#[test]
+fn a_parameter_without_a_range_fails_the_build() {
+    assert_eq!(
+        interface_check(serde_json::json!({"range": [0.0, 100.0]})),
+        Ok(())
+    );
+    let named = |e: Result<(), String>, what: &str| {
+        let e = e.expect_err(what);
+        assert!(
+            e.starts_with("variable `wire_length`: ") && e.contains(what),
+            "{e}"
+        );
+    };
+    named(
+        interface_check(serde_json::json!({})),
+        "needs its plausible range",
+    );
+    named(
+        interface_check(serde_json::json!({"range": [0.0, 0.05]})),
+        "outside",
+    );
+    named(
+        interface_check(serde_json::json!({"range": [1.0, -1.0]})),
+        "lo <= hi",
+    );
+    named(
+        interface_check(serde_json::json!({"field": "levels[x].a", "range": [0.0, 1.0]})),
+        "is not `name` or `name[index].name`",
+    );
+}

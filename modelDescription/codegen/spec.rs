@@ -131,6 +131,41 @@ pub struct Variable {
     pub description: String,
     pub depends_on: Option<Vec<String>>,
     pub initial_depends_on: Option<Vec<String>>,
+    /// Set for a parameter of the model (`physics::Parameters`). Not part
+    /// of the FMI interface: neither in the XML nor in the GUID.
+    #[serde(default, skip_serializing)]
+    pub physics: Option<Physics>,
+}
+
+/// What the model knows of one of its parameters besides the name, unit
+/// and start (its Table 1 value) of the variable.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Physics {
+    /// The field of `Parameters` that holds it, e.g. `levels[0].branches`;
+    /// left out: the variable's name.
+    pub field: Option<String>,
+    /// `[lo, hi]` (SI): validation rejects a value in use outside it.
+    /// Required; an `Option` only so that a missing range gets our message.
+    pub range: Option<[f64; 2]>,
+}
+
+impl Physics {
+    /// The declared range (present once validated).
+    pub fn range(&self) -> (f64, f64) {
+        let [lo, hi] = self
+            .range
+            .expect("validated: every physics parameter has a range");
+        (lo, hi)
+    }
+}
+
+impl Variable {
+    /// The field of `Parameters` holding this model parameter.
+    pub fn field(&self) -> Option<&str> {
+        let p = self.physics.as_ref()?;
+        Some(p.field.as_deref().unwrap_or(&self.name))
+    }
 }
 
 impl Variable {
@@ -200,6 +235,7 @@ impl Interface {
         let mut names = HashSet::new();
         let mut idents = HashSet::new();
         let mut vrs = HashSet::new();
+        let mut fields = HashSet::new();
         for v in &self.variables {
             let fail = |e: String| format!("variable `{}`: {e}", v.name);
             if !names.insert(v.name.as_str()) {
@@ -215,6 +251,12 @@ impl Interface {
             }
             if !vrs.insert(v.vr) {
                 return Err(fail(format!("value reference {} is not unique", v.vr)));
+            }
+            check_physics(v).map_err(fail)?;
+            if let Some(field) = v.field() {
+                if !fields.insert(field) {
+                    return Err(fail(format!("field `{field}` is that of another variable")));
+                }
             }
         }
         let independents = self
@@ -438,4 +480,66 @@ fn check_start(v: &Variable, case: Case) -> Result<(), String> {
         (_, Some(Start::Float(f))) if !f.is_finite() => Err("start must be finite".into()),
         _ => Ok(()),
     }
+}
+
+/// A model parameter: an input or parameter, Real or a count (Integer),
+/// stored in a field `name` or `name[index].name`, with a finite range
+/// `[lo, hi]` that holds its start (integral for a count).
+fn check_physics(v: &Variable) -> Result<(), String> {
+    let Some(p) = &v.physics else {
+        return Ok(());
+    };
+    if !matches!(v.causality.as_str(), "parameter" | "input") {
+        return Err("only a parameter or an input can be a model parameter (`physics`)".into());
+    }
+    let field = v.field().expect("has physics");
+    if split_field(field).is_none() {
+        return Err(format!(
+            "`physics.field = \"{field}\"` is not `name` or `name[index].name` (snake_case)"
+        ));
+    }
+    let Some([lo, hi]) = p.range else {
+        return Err(
+            "a model parameter needs its plausible range: `physics = { range = [lo, hi] }` (SI)"
+                .into(),
+        );
+    };
+    let count = v.type_name == "Integer";
+    let integral = |x: f64| x.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&x);
+    if !(lo.is_finite() && hi.is_finite() && lo <= hi) || (count && !(integral(lo) && integral(hi)))
+    {
+        return Err(format!(
+            "`physics.range = [{lo}, {hi}]` must be finite with lo <= hi (integers for an Integer)"
+        ));
+    }
+    let start =
+        start_value(v).ok_or("a model parameter needs a start value (its Table 1 value)")?;
+    if !(lo..=hi).contains(&start) {
+        return Err(format!(
+            "start {start} is outside `physics.range = [{lo}, {hi}]`"
+        ));
+    }
+    Ok(())
+}
+
+/// The start value as a number.
+pub fn start_value(v: &Variable) -> Option<f64> {
+    v.start.map(|s| match s {
+        Start::Int(i) => i as f64,
+        Start::Float(f) => f,
+    })
+}
+
+/// `levels[0].branches` -> (`levels`, Some((0, `branches`))); `density` ->
+/// (`density`, None); None if neither form.
+pub fn split_field(field: &str) -> Option<(&str, Option<(usize, &str)>)> {
+    let Some((array, rest)) = field.split_once('[') else {
+        return is_snake_case(field).then_some((field, None));
+    };
+    let (index, member) = rest.split_once("].")?;
+    let index: usize = index
+        .parse()
+        .ok()
+        .filter(|_| index.bytes().all(|b| b.is_ascii_digit()))?;
+    (is_snake_case(array) && is_snake_case(member)).then_some((array, Some((index, member))))
 }

@@ -1,4 +1,11 @@
 //! Table 1 of the paper, in SI units, validated on construction.
+//!
+//! Each parameter is declared once, in modelDescription/variables.toml
+//! (name, unit, Table 1 value, plausible range, field); build.rs generates
+//! from it the table included below ([`PARAMETERS`], [`LEVEL_NAMES`],
+//! [`Parameters::table1`]'s values, [`Parameters::reals`]), which is what
+//! lookup by name, setting and range checks use. The rules between
+//! parameters (A_f > A_s, …) are written here.
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -132,35 +139,11 @@ pub const PRESETS: [&str; 2] = ["table1", "paper-measured-resistance"];
 pub const MEASURED_RESISTANCE: f64 = 7.0 / 1.6;
 
 impl Parameters {
-    /// Table 1 of the paper, converted to SI.
+    /// Table 1 of the paper, converted to SI (the start values of
+    /// variables.toml: e.g. α = 40° is 0.6981317007977318 rad, A_s = 82.9 °C
+    /// is 356.04999999999995 K, as computed in f64).
     pub fn table1() -> Self {
-        Self {
-            pennation_angle: 40.0 * PI / 180.0,
-            max_recoverable_strain: 0.04,
-            wire_diameter: 0.51e-3,
-            wire_length: 83e-3,
-            branches: 12,
-            spring_predisplacement: 85e-3,
-            spring_stiffness: 584.0,
-            density: 6450.0,
-            specific_heat: 836.8,
-            convection_coefficient: 70.0,
-            latent_heat: 24e3,
-            ambient_temperature: 25.0 + KELVIN_OFFSET,
-            thermal_expansion_factor: 0.55e6,
-            austenite_modulus: 75e9,
-            martensite_modulus: 28e9,
-            austenite_stress_slope: 10e6,
-            martensite_stress_slope: 10e6,
-            austenite_start: 82.9 + KELVIN_OFFSET,
-            austenite_finish: 87.5 + KELVIN_OFFSET,
-            martensite_start: 57.9 + KELVIN_OFFSET,
-            martensite_finish: 47.5 + KELVIN_OFFSET,
-            austenite_resistivity: 100e-8,
-            martensite_resistivity: 80e-8,
-            hierarchy_levels: 1,
-            levels: default_levels(83e-3, 40.0 * PI / 180.0),
-        }
+        TABLE1
     }
 
     /// A named preset: `table1`, or `paper-measured-resistance`, which is
@@ -274,15 +257,7 @@ impl Parameters {
         for (name, value) in strictly_positive {
             positive(name, value)?;
         }
-        for (name, value) in self.reals() {
-            let (lo, hi) = plausible_range(name);
-            if !(lo..=hi).contains(&value) {
-                return Err(err(
-                    name,
-                    format!("must lie in [{lo:e}, {hi:e}] (SI), got {value:e}"),
-                ));
-            }
-        }
+        self.check_ranges(|s| s.level.is_none())?;
         if self.max_recoverable_strain >= 0.2 {
             return Err(err("max_recoverable_strain", "must be below 0.2".into()));
         }
@@ -303,16 +278,9 @@ impl Parameters {
         self.check_levels()
     }
 
+    /// The upper levels in use (`hierarchy_levels` is in its range, 1..=5,
+    /// by now): the rules of each, then the declared ranges.
     fn check_levels(&self) -> Result<(), ParameterError> {
-        if !(1..=MAX_LEVELS as u32).contains(&self.hierarchy_levels) {
-            return Err(err(
-                "hierarchy_levels",
-                format!(
-                    "must lie in 1..={MAX_LEVELS}, got {}",
-                    self.hierarchy_levels
-                ),
-            ));
-        }
         for (i, l) in self.upper_levels().iter().enumerate() {
             let k = i + 2;
             if l.branches < 1 {
@@ -328,175 +296,119 @@ impl Parameters {
                 return Err(err(LEVEL_NAMES[i][2], "must be > 0 and finite".into()));
             }
         }
-        Ok(())
+        self.check_ranges(|s| s.level.is_some())
     }
 
-    /// The real-valued parameters with their names, for validation and lookup.
-    pub fn reals(&self) -> [(&'static str, f64); 22] {
-        [
-            ("pennation_angle", self.pennation_angle),
-            ("max_recoverable_strain", self.max_recoverable_strain),
-            ("wire_diameter", self.wire_diameter),
-            ("wire_length", self.wire_length),
-            ("spring_predisplacement", self.spring_predisplacement),
-            ("spring_stiffness", self.spring_stiffness),
-            ("density", self.density),
-            ("specific_heat", self.specific_heat),
-            ("convection_coefficient", self.convection_coefficient),
-            ("latent_heat", self.latent_heat),
-            ("ambient_temperature", self.ambient_temperature),
-            ("thermal_expansion_factor", self.thermal_expansion_factor),
-            ("austenite_modulus", self.austenite_modulus),
-            ("martensite_modulus", self.martensite_modulus),
-            ("austenite_stress_slope", self.austenite_stress_slope),
-            ("martensite_stress_slope", self.martensite_stress_slope),
-            ("austenite_start", self.austenite_start),
-            ("austenite_finish", self.austenite_finish),
-            ("martensite_start", self.martensite_start),
-            ("martensite_finish", self.martensite_finish),
-            ("austenite_resistivity", self.austenite_resistivity),
-            ("martensite_resistivity", self.martensite_resistivity),
-        ]
-    }
-
-    /// Sets a parameter by its name (SI value); `branches` is rounded to the
-    /// nearest integer. Unknown names are an error naming them.
+    /// Sets a parameter by its name (SI value); a count (`branches`,
+    /// `hierarchy_levels`, `level[k].branches`) is rounded to the nearest
+    /// integer and must lie in its range. Unknown names are an error naming them.
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParameterError> {
-        if let Some(slot) = self.level_slot(name) {
-            return slot.set(value);
-        }
-        if name == "branches" {
-            if !(value.is_finite() && (1.0..=1e6).contains(&value.round())) {
-                return Err(err(
-                    "branches",
-                    format!("must be an integer ≥ 1, got {value}"),
-                ));
-            }
-            self.branches = value.round() as u32;
-            return Ok(());
-        }
-        let slot = match name {
-            "pennation_angle" => &mut self.pennation_angle,
-            "max_recoverable_strain" => &mut self.max_recoverable_strain,
-            "wire_diameter" => &mut self.wire_diameter,
-            "wire_length" => &mut self.wire_length,
-            "spring_predisplacement" => &mut self.spring_predisplacement,
-            "spring_stiffness" => &mut self.spring_stiffness,
-            "density" => &mut self.density,
-            "specific_heat" => &mut self.specific_heat,
-            "convection_coefficient" => &mut self.convection_coefficient,
-            "latent_heat" => &mut self.latent_heat,
-            "ambient_temperature" => &mut self.ambient_temperature,
-            "thermal_expansion_factor" => &mut self.thermal_expansion_factor,
-            "austenite_modulus" => &mut self.austenite_modulus,
-            "martensite_modulus" => &mut self.martensite_modulus,
-            "austenite_stress_slope" => &mut self.austenite_stress_slope,
-            "martensite_stress_slope" => &mut self.martensite_stress_slope,
-            "austenite_start" => &mut self.austenite_start,
-            "austenite_finish" => &mut self.austenite_finish,
-            "martensite_start" => &mut self.martensite_start,
-            "martensite_finish" => &mut self.martensite_finish,
-            "austenite_resistivity" => &mut self.austenite_resistivity,
-            "martensite_resistivity" => &mut self.martensite_resistivity,
-            _ => {
-                return Err(ParameterError {
-                    name: "(unknown)",
-                    rule: format!("no parameter is named `{name}`"),
-                })
-            }
+        let Some(spec) = ParameterSpec::named(name) else {
+            return Err(ParameterError {
+                name: "(unknown)",
+                rule: format!("no parameter is named `{name}`"),
+            });
         };
-        *slot = value;
-        Ok(())
-    }
-}
-
-/// The structured names of the upper levels' parameters, as in the FMU.
-pub const LEVEL_NAMES: [[&str; 3]; MAX_LEVELS - 1] = [
-    [
-        "level[2].branches",
-        "level[2].pennation_angle",
-        "level[2].branch_length",
-    ],
-    [
-        "level[3].branches",
-        "level[3].pennation_angle",
-        "level[3].branch_length",
-    ],
-    [
-        "level[4].branches",
-        "level[4].pennation_angle",
-        "level[4].branch_length",
-    ],
-    [
-        "level[5].branches",
-        "level[5].pennation_angle",
-        "level[5].branch_length",
-    ],
-];
-
-/// A settable integer or real parameter outside the flat Table 1 list.
-enum Slot<'a> {
-    Count(&'static str, &'a mut u32),
-    Real(&'a mut f64),
-}
-
-impl Slot<'_> {
-    fn set(self, value: f64) -> Result<(), ParameterError> {
-        match self {
-            Slot::Real(r) => *r = value,
-            Slot::Count(name, n) => {
-                if !(value.is_finite() && value.round() >= 0.0 && value.round() <= 1e6) {
+        match spec.field {
+            Field::Real { slot, .. } => *slot(self) = value,
+            Field::Count { slot, .. } => {
+                let (lo, hi) = spec.range;
+                if !(value.is_finite() && (lo..=hi).contains(&value.round())) {
                     return Err(err(
-                        name,
-                        format!("must be a non-negative integer, got {value}"),
+                        spec.name,
+                        format!("must be an integer in {lo}..={hi}, got {value}"),
                     ));
                 }
-                *n = value.round() as u32;
+                *slot(self) = value.round() as u32;
             }
+        }
+        Ok(())
+    }
+
+    /// Whether `spec` takes part in the model: an upper level's parameters
+    /// only when the hierarchy has that level.
+    pub fn uses(&self, spec: &ParameterSpec) -> bool {
+        spec.level.is_none_or(|k| k <= self.hierarchy_levels)
+    }
+
+    /// The first parameter in use (of those `which` selects) outside its
+    /// declared range.
+    fn check_ranges(&self, which: fn(&ParameterSpec) -> bool) -> Result<(), ParameterError> {
+        for spec in PARAMETERS.iter().filter(|s| which(s) && self.uses(s)) {
+            let (lo, hi) = spec.range;
+            let rule = match spec.field {
+                Field::Real { get, .. } if !(lo..=hi).contains(&get(self)) => {
+                    format!("must lie in [{lo:e}, {hi:e}] (SI), got {:e}", get(self))
+                }
+                Field::Count { get, .. } if !(lo..=hi).contains(&f64::from(get(self))) => {
+                    format!("must lie in {lo}..={hi}, got {}", get(self))
+                }
+                _ => continue,
+            };
+            return Err(err(spec.name, rule));
         }
         Ok(())
     }
 }
 
-impl Parameters {
-    fn level_slot(&mut self, name: &str) -> Option<Slot<'_>> {
-        if name == "hierarchy_levels" {
-            return Some(Slot::Count("hierarchy_levels", &mut self.hierarchy_levels));
+/// One declared parameter of the model. Generated from variables.toml
+/// into [`PARAMETERS`]; physics facts only.
+#[derive(Clone, Copy, Debug)]
+pub struct ParameterSpec {
+    /// Its name, as in [`Parameters::set`] and [`ParameterError`]
+    /// (`level[k].…` for the upper levels).
+    pub name: &'static str,
+    /// Its SI unit (`1` for counts).
+    pub unit: &'static str,
+    /// Its Table 1 value ([`Parameters::table1`]).
+    pub default: f64,
+    /// `(lo, hi)`, SI: the range in which it keeps every derived quantity
+    /// finite and the model meaningful (far wider than any real SMA
+    /// actuator, narrow enough that no product of parameters overflows).
+    /// [`Parameters::validated`] rejects a value in use outside it.
+    pub range: (f64, f64),
+    /// The hierarchy level (2..=[`MAX_LEVELS`]) whose parameter it is;
+    /// `None`: a parameter of every actuator.
+    pub level: Option<u32>,
+    /// Where [`Parameters`] stores it.
+    pub field: Field,
+}
+
+/// The field of [`Parameters`] holding a parameter.
+#[derive(Clone, Copy, Debug)]
+pub enum Field {
+    /// A real number.
+    Real {
+        /// Reads it.
+        get: fn(&Parameters) -> f64,
+        /// The field itself.
+        slot: fn(&mut Parameters) -> &mut f64,
+    },
+    /// A count (of branches or levels).
+    Count {
+        /// Reads it.
+        get: fn(&Parameters) -> u32,
+        /// The field itself.
+        slot: fn(&mut Parameters) -> &mut u32,
+    },
+}
+
+impl ParameterSpec {
+    /// The declared parameter named `name`.
+    pub fn named(name: &str) -> Option<&'static ParameterSpec> {
+        PARAMETERS.iter().find(|s| s.name == name)
+    }
+
+    /// Its value in `p` (a count as a number).
+    pub fn value(&self, p: &Parameters) -> f64 {
+        match self.field {
+            Field::Real { get, .. } => get(p),
+            Field::Count { get, .. } => f64::from(get(p)),
         }
-        let (i, j) = LEVEL_NAMES
-            .iter()
-            .enumerate()
-            .find_map(|(i, names)| names.iter().position(|n| *n == name).map(|j| (i, j)))?;
-        let level = &mut self.levels[i];
-        Some(match j {
-            0 => Slot::Count(LEVEL_NAMES[i][0], &mut level.branches),
-            1 => Slot::Real(&mut level.pennation_angle),
-            _ => Slot::Real(&mut level.branch_length),
-        })
     }
 }
 
-/// The range in which a parameter keeps every derived quantity finite and
-/// the model meaningful (SI units): far wider than any real SMA actuator,
-/// narrow enough that no product of parameters overflows.
-fn plausible_range(name: &str) -> (f64, f64) {
-    match name {
-        "pennation_angle" => (0.0, PI / 2.0),
-        "max_recoverable_strain" => (0.0, 0.2),
-        "wire_diameter" => (1e-6, 0.1),
-        "wire_length" | "spring_predisplacement" => (0.0, 100.0),
-        "ambient_temperature"
-        | "austenite_start"
-        | "austenite_finish"
-        | "martensite_start"
-        | "martensite_finish" => (1.0, 1e4),
-        "austenite_stress_slope" | "martensite_stress_slope" => (1e3, 1e12),
-        "thermal_expansion_factor" => (-1e12, 1e12),
-        "austenite_resistivity" | "martensite_resistivity" => (1e-12, 1.0),
-        // stiffness, density, specific and latent heat, convection, moduli
-        _ => (0.0, 1e15),
-    }
-}
+include!(concat!(env!("OUT_DIR"), "/parameters.rs"));
 
 fn err(name: &'static str, rule: String) -> ParameterError {
     ParameterError { name, rule }
