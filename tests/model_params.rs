@@ -87,9 +87,14 @@ fn unknown_names_are_named() {
     let mut p = Parameters::table1();
     let err = p.set("wire_lenght", 0.1).unwrap_err();
     assert!(err.to_string().contains("wire_lenght"));
-    assert!(p.set("branches", 0.0).is_err());
-    p.set("branches", 8.0).unwrap();
+    for bad in [-1.0, f64::NAN, f64::INFINITY, 5e9] {
+        let err = p.set("branches", bad).unwrap_err();
+        assert_eq!(err.name, "branches", "{bad}");
+    }
+    p.set("branches", 7.6).unwrap();
     assert_eq!(p.branches, 8);
+    p.set("branches", 0.0).unwrap();
+    assert_eq!(p.validated().unwrap_err().name, "branches");
 }
 
 #[test]
@@ -266,14 +271,7 @@ fn a_value_beyond_its_range_is_rejected_by_name() {
             p.hierarchy_levels = MAX_LEVELS as u32;
             match s.field {
                 Field::Real { slot, .. } => *slot(&mut p) = outside,
-                Field::Count { slot, .. } if outside >= 0.0 => {
-                    assert!(
-                        Parameters::table1().set(s.name, outside).is_err(),
-                        "{}",
-                        s.name
-                    );
-                    *slot(&mut p) = outside as u32;
-                }
+                Field::Count { .. } if outside >= 0.0 => p.set(s.name, outside).unwrap(),
                 Field::Count { .. } => continue,
             }
             let err = p.validated().expect_err(s.name);

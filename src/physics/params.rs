@@ -301,7 +301,9 @@ impl Parameters {
 
     /// Sets a parameter by its name (SI value); a count (`branches`,
     /// `hierarchy_levels`, `level[k].branches`) is rounded to the nearest
-    /// integer and must lie in its range. Unknown names are an error naming them.
+    /// integer, which must be ≥ 0. Unknown names are an error naming them.
+    /// Like every value, the result is checked (its declared range, the
+    /// rules between parameters) by [`Parameters::validated`].
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParameterError> {
         let Some(spec) = ParameterSpec::named(name) else {
             return Err(ParameterError {
@@ -312,14 +314,14 @@ impl Parameters {
         match spec.field {
             Field::Real { slot, .. } => *slot(self) = value,
             Field::Count { slot, .. } => {
-                let (lo, hi) = spec.range;
-                if !(value.is_finite() && (lo..=hi).contains(&value.round())) {
+                let n = value.round();
+                if !(n >= 0.0 && n <= f64::from(u32::MAX)) {
                     return Err(err(
                         spec.name,
-                        format!("must be an integer in {lo}..={hi}, got {value}"),
+                        format!("must be a non-negative integer, got {value}"),
                     ));
                 }
-                *slot(self) = value.round() as u32;
+                *slot(self) = n as u32;
             }
         }
         Ok(())
