@@ -2,7 +2,10 @@
 //!
 //! Prints, for communication steps of 1 ms, 10 ms and 0.1 s: wall time per
 //! step, internal solver steps and rejections per communication step, and heap
-//! allocations per step (counted by a global allocator). Never asserts time.
+//! allocations per step (counted by a global allocator); then the cost of
+//! the FMU's C boundary ([`fmi_boundary`]). Never asserts time.
+
+mod fmi_boundary;
 
 use sma_actuator::physics::{Actuator, Inputs, Parameters};
 use sma_actuator::protocol::Protocol;
@@ -107,4 +110,5 @@ fn main() {
             f.allocations as f64 / f.steps as f64
         );
     }
+    fmi_boundary::print();
 }

@@ -2,8 +2,9 @@
 # valgrind memcheck over CYCLES importer sessions (instantiate -> setup ->
 # init -> steps -> get/set -> get/set/serialize/deserialize state -> free
 # states -> terminate -> free), driven by the ignored test
-# `memcheck_cycles` in tests/hardening_memory.rs. Fails on any memcheck
-# error or on a definite or indirect leak.
+# `memcheck_cycles` in tests/hardening_memory.rs, then over
+# tests/fmi_foreign_pointers.rs (bad pointers to every entry point). Fails
+# on any memcheck error or on a definite or indirect leak.
 #
 #   scripts/memcheck.sh [CYCLES]     (default 10000; CI passes e.g. 200)
 #
@@ -18,37 +19,60 @@ if ! command -v valgrind >/dev/null 2>&1; then
     apt-get install -y valgrind
 fi
 
-exe=$(cargo test --release --test hardening_memory --no-run --message-format=json 2>/dev/null \
-    | grep '"name":"hardening_memory"' \
-    | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)
-if [ -z "$exe" ] || [ ! -x "$exe" ]; then
-    echo "memcheck: could not build tests/hardening_memory.rs" >&2
-    cargo test --release --test hardening_memory --no-run
-    exit 1
-fi
+# The test executable of tests/NAME.rs (built here if needed).
+test_exe() {
+    local exe
+    exe=$(cargo test --release --test "$1" --no-run --message-format=json 2>/dev/null \
+        | grep "\"name\":\"$1\"" \
+        | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)
+    if [ -z "$exe" ] || [ ! -x "$exe" ]; then
+        echo "memcheck: could not build tests/$1.rs" >&2
+        cargo test --release --test "$1" --no-run >&2
+        exit 1
+    fi
+    echo "$exe"
+}
 
-log=$(mktemp)
-trap 'rm -f "$log"' EXIT
+# memcheck EXE ARGS...: runs one test executable under valgrind, prints the
+# summary, and on failure the log.
+memcheck() {
+    local log status=0
+    log=$(mktemp)
+    valgrind \
+        --tool=memcheck \
+        --leak-check=full \
+        --show-leak-kinds=definite,indirect \
+        --errors-for-leak-kinds=definite,indirect \
+        --error-exitcode=1 \
+        --track-origins=yes \
+        --suppressions=scripts/memcheck.supp \
+        --log-file="$log" \
+        "$@" || status=$?
+    grep -E "ERROR SUMMARY|definitely lost|indirectly lost|possibly lost|still reachable|in use at exit" "$log" | sed 's/^==[0-9]*== *//'
+    if [ "$status" -ne 0 ]; then
+        echo "--- valgrind log ---"
+        cat "$log"
+    fi
+    rm -f "$log"
+    return "$status"
+}
+
+exe=$(test_exe hardening_memory)
 echo "memcheck: $cycles cycles of $exe"
 start=$(date +%s)
 status=0
-SMA_MEMCHECK_CYCLES="$cycles" valgrind \
-    --tool=memcheck \
-    --leak-check=full \
-    --show-leak-kinds=definite,indirect \
-    --errors-for-leak-kinds=definite,indirect \
-    --error-exitcode=1 \
-    --track-origins=yes \
-    --suppressions=scripts/memcheck.supp \
-    --log-file="$log" \
-    "$exe" --ignored --exact memcheck_cycles --test-threads=1 || status=$?
+SMA_MEMCHECK_CYCLES="$cycles" memcheck "$exe" --ignored --exact memcheck_cycles --test-threads=1 || status=$?
 end=$(date +%s)
-
-summary=$(grep -E "ERROR SUMMARY|definitely lost|indirectly lost|possibly lost|still reachable|in use at exit" "$log" | sed 's/^==[0-9]*== *//')
-echo "$summary"
 echo "memcheck: $cycles cycles in $((end - start)) s, valgrind exit $status"
 if [ "$status" -ne 0 ]; then
-    echo "--- valgrind log ---"
-    cat "$log"
     exit "$status"
 fi
+
+# NULL, foreign and freed pointers to every entry point: a dereference of
+# one would be an invalid read here.
+exe=$(test_exe fmi_foreign_pointers)
+echo "memcheck: $exe"
+status=0
+memcheck "$exe" --test-threads=1 || status=$?
+echo "memcheck: foreign pointers, valgrind exit $status"
+exit "$status"

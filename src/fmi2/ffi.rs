@@ -1,9 +1,12 @@
 //! The 34 FMI 2.0 Co-Simulation functions, with the exact names and
-//! signatures of fmi2Functions.h. Pure glue: each checks its pointers,
-//! runs its body inside `catch_unwind` (a panic becomes fmi2Fatal and a
-//! log message, never an unwind into the importer) and delegates to
-//! [`Instance`]. A NULL or dead `fmi2Component` gets fmi2Error: there is
-//! no logger to tell.
+//! signatures of fmi2Functions.h. Pure glue: each runs inside
+//! `catch_unwind` (a panic becomes fmi2Fatal and a log message, never an
+//! unwind into the importer), resolves its component through the registry
+//! of live instances before anything else ([`Instance::with_live`]: a
+//! NULL, foreign or freed `fmi2Component` gets fmi2Error, there is no
+//! logger to tell), checks its array and out pointers for NULL and
+//! delegates to one [`Instance`] method, whose state check is
+//! [`Instance::run`].
 
 #![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)] // the safety contract is the FMI standard's
@@ -21,25 +24,18 @@ use std::ptr;
 static TYPES_PLATFORM: &CStr = c"default";
 static VERSION: &CStr = c"2.0";
 
-/// The live instance behind `c`, if any.
-unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
-    c.cast::<Instance>().as_mut().filter(|i| i.is_live())
-}
-
-/// Runs `body` as `call` on the instance `c` (see module doc).
+/// Runs `body` as `call` on the live instance `c` (see module doc).
 fn guard<F>(c: fmi2Component, call: Call, body: F) -> fmi2Status
 where
     F: FnOnce(&mut Instance) -> Outcome,
 {
-    // SAFETY: the importer passes a component it got from fmi2Instantiate.
-    let Some(inst) = (unsafe { instance(c) }) else {
-        return fmi2Error;
-    };
-    match catch_unwind(AssertUnwindSafe(|| inst.run(call, body))) {
+    let run = || Instance::with_live(c, |i| i.run(call, body)).unwrap_or(fmi2Error);
+    match catch_unwind(AssertUnwindSafe(run)) {
         Ok(status) => status,
         Err(panic) => {
             let what = panic_text(&*panic);
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.fatal(call, &what)));
+            let fatal = || Instance::with_live(c, |i| i.fatal(call, &what));
+            let _ = catch_unwind(AssertUnwindSafe(fatal));
             fmi2Fatal
         }
     }
@@ -86,11 +82,13 @@ unsafe fn c_str<'a>(p: fmi2String) -> Option<&'a CStr> {
 
 // ----------------------------------------------------------------- common
 
+/// A constant string: nothing to check, nothing that can panic.
 #[no_mangle]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
     TYPES_PLATFORM.as_ptr()
 }
 
+/// A constant string: nothing to check, nothing that can panic.
 #[no_mangle]
 pub extern "C" fn fmi2GetVersion() -> *const c_char {
     VERSION.as_ptr()
@@ -131,23 +129,18 @@ pub unsafe extern "C" fn fmi2Instantiate(
         functions: functions.as_ref(),
         logging_on: loggingOn != fmi2False,
     };
-    match catch_unwind(|| Instance::instantiate(&request)) {
-        Ok(Some(instance)) => Box::into_raw(instance).cast(),
+    let instantiate = || Instance::instantiate(&request).map(Instance::register);
+    match catch_unwind(instantiate) {
+        Ok(Some(component)) => component,
         _ => ptr::null_mut(),
     }
 }
 
 /// Frees the instance in any state (also Fatal: refusing would only leak);
-/// NULL is a no-op.
+/// NULL, a foreign or a freed component is a no-op.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    if let Some(inst) = instance(c) {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            inst.retire();
-            // SAFETY: a live instance was allocated by fmi2Instantiate.
-            drop(Box::from_raw(c.cast::<Instance>()));
-        }));
-    }
+    let _ = catch_unwind(|| Instance::free(c));
 }
 
 #[no_mangle]
@@ -320,11 +313,8 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, Call::FreeFMUstate, |_| {
-        let slot = out(FMUstate, "FMUstate")?;
-        super::fmu_state::free(*slot)?;
-        *slot = ptr::null_mut();
-        Ok(())
+    guard(c, Call::FreeFMUstate, |i| {
+        i.free_fmu_state(out(FMUstate, "FMUstate")?)
     })
 }
 

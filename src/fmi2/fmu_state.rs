@@ -17,126 +17,64 @@
 
 use super::machine::Mode;
 use super::outcome::{Failure, Outcome};
+use super::registry::{lock, Registry};
 use super::simulation::Simulation;
 use super::types::fmi2FMUstate;
 use super::variables::GUID;
-use std::collections::BTreeMap;
-use std::sync::{Mutex, MutexGuard, PoisonError};
 
 const MAGIC: [u8; 8] = *b"SMAFMUS\0";
 const VERSION: u32 = 1;
 const HEADER: usize = 8 + 4 + 8 + 8 + 8;
-/// Marks a live snapshot allocated by this FMU (a cheap guard against
-/// foreign or freed pointers; it cannot catch every misuse).
-const LIVE: u64 = 0x534d_415f_5354_4154;
 
-/// A saved state as the importer holds it.
+/// A saved state as the importer holds it (behind a handle of [`STATES`]).
 pub struct FmuState {
-    live: u64,
     sim: Simulation,
 }
 
-/// The live states, by address, with the id of the instance that
-/// allocated them (fmi2GetFMUstate, fmi2DeSerializeFMUstate). Only a
-/// pointer in here is ever dereferenced or freed, so a foreign or already
-/// freed pointer is an error, never a crash; fmi2FreeInstance frees the
-/// states its instance still holds ([`free_all`]). Process-wide, because a
-/// state may be used with (and freed through) another instance of this FMU.
-static REGISTRY: Mutex<BTreeMap<usize, u64>> = Mutex::new(BTreeMap::new());
+/// The live states, with the id of the instance that allocated them
+/// (fmi2GetFMUstate, fmi2DeSerializeFMUstate). Only a handle in here is
+/// ever used or freed, so a foreign or already freed pointer is an error,
+/// never a dereference; fmi2FreeInstance frees the states its instance
+/// still holds ([`free_all`]). Process-wide, because a state may be used
+/// with (and freed through) another instance of this FMU.
+static STATES: Registry<FmuState> = Registry::new(0x5AC5);
 
-/// The registry; a panic while it was held cannot leave it inconsistent
-/// (every update is a single insert or remove), so poisoning is ignored.
-fn registry() -> MutexGuard<'static, BTreeMap<usize, u64>> {
-    REGISTRY.lock().unwrap_or_else(PoisonError::into_inner)
-}
+const NOT_LIVE: &str = "not a live FMU state of this FMU (foreign or already freed)";
 
-/// Boxes a snapshot for the importer (owned by the instance `owner`), or
-/// refreshes the one at `reuse` (FMI lets the importer hand back a previous
-/// state to be overwritten).
-///
-/// # Safety
-/// `reuse` is NULL or any pointer: only registered states are used.
-pub unsafe fn store(sim: &Simulation, reuse: fmi2FMUstate, owner: u64) -> Outcome<fmi2FMUstate> {
+/// Registers a snapshot for the importer (owned by the instance `owner`),
+/// or refreshes the one at `reuse` (FMI lets the importer hand back a
+/// previous state to be overwritten).
+pub fn store(sim: &Simulation, reuse: fmi2FMUstate, owner: u64) -> Outcome<fmi2FMUstate> {
     if reuse.is_null() {
-        let state = Box::new(FmuState {
-            live: LIVE,
-            sim: sim.clone(),
-        });
-        let ptr: fmi2FMUstate = Box::into_raw(state).cast();
-        registry().insert(ptr as usize, owner);
-        return Ok(ptr);
+        return Ok(STATES.insert(FmuState { sim: sim.clone() }, owner));
     }
-    *get(reuse)? = sim.clone();
+    with(reuse, |saved| *saved = sim.clone())?;
     Ok(reuse)
 }
 
-/// The snapshot behind an importer's pointer.
-///
-/// # Safety
-/// `state` is NULL or any pointer: only registered states are dereferenced.
-pub unsafe fn get<'a>(state: fmi2FMUstate) -> Outcome<&'a mut Simulation> {
+/// Runs `f` on the snapshot behind an importer's handle, if it is live.
+pub fn with<R>(state: fmi2FMUstate, f: impl FnOnce(&mut Simulation) -> R) -> Outcome<R> {
     if state.is_null() {
         return Err(Failure::error("the FMU state is NULL"));
     }
-    if !registry().contains_key(&(state as usize)) {
-        return Err(Failure::error(
-            "not a live FMU state of this FMU (foreign or already freed)",
-        ));
-    }
-    let state = state.cast::<FmuState>();
-    match state.as_mut() {
-        Some(s) if s.live == LIVE => Ok(&mut s.sim),
-        _ => Err(Failure::error("not an FMU state of this FMU")),
-    }
+    let shared = STATES.get(state).ok_or_else(|| Failure::error(NOT_LIVE))?;
+    let mut saved = lock(&shared);
+    Ok(f(&mut saved.sim))
 }
 
-/// Frees a state (NULL is a no-op); a pointer that is not a live state of
+/// Frees a state (NULL is a no-op); a handle that is not a live state of
 /// this FMU is an error and is left alone.
-///
-/// # Safety
-/// `state` is NULL or any pointer: only registered states are freed.
-pub unsafe fn free(state: fmi2FMUstate) -> Outcome {
-    if state.is_null() {
+pub fn free(state: fmi2FMUstate) -> Outcome {
+    if state.is_null() || STATES.remove(state).is_some() {
         return Ok(());
     }
-    if registry().remove(&(state as usize)).is_none() {
-        return Err(Failure::error(
-            "not a live FMU state of this FMU (foreign or already freed): not freed",
-        ));
-    }
-    drop_state(state.cast());
-    Ok(())
+    Err(Failure::error(format!("{NOT_LIVE}: not freed")))
 }
 
 /// Frees every state the instance `owner` allocated and that is still live
 /// (fmi2FreeInstance). Returns how many.
 pub fn free_all(owner: u64) -> usize {
-    let held: Vec<usize> = {
-        let mut r = registry();
-        let held: Vec<usize> = r
-            .iter()
-            .filter(|&(_, &o)| o == owner)
-            .map(|(&p, _)| p)
-            .collect();
-        for p in &held {
-            r.remove(p);
-        }
-        held
-    };
-    for &p in &held {
-        // SAFETY: a registered pointer came from `Box::into_raw` in `store`
-        // and was removed from the registry just now, so it is freed once.
-        unsafe { drop_state(p as *mut FmuState) };
-    }
-    held.len()
-}
-
-/// # Safety
-/// `state` came from `Box::into_raw` in [`store`] and is no longer registered.
-unsafe fn drop_state(state: *mut FmuState) {
-    let mut boxed = Box::from_raw(state);
-    boxed.live = 0;
-    drop(boxed);
+    STATES.remove_owned_by(owner)
 }
 
 /// The byte form of a snapshot.

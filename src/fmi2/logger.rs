@@ -73,6 +73,12 @@ pub struct Logger {
     enabled: u32,
 }
 
+// SAFETY: the environment pointer is the importer's, only passed back to
+// its own logger; FMI lets an importer call an instance (and so its
+// logger) from any thread, one call at a time, which the instance registry
+// enforces (an instance is locked while a call runs).
+unsafe impl Send for Logger {}
+
 impl Logger {
     /// A logger from the importer's callbacks; `None` if there is no
     /// logger function.

@@ -1,6 +1,13 @@
 //! The FMI 2.0 Co-Simulation state machine: the states of an instance and,
 //! for every function that takes one, the states it may be called in
-//! (FMI 2.0.4, section 4.2.4, the table of allowed calls).
+//! (FMI 2.0.4, section 4.2.4, the table of allowed calls): one bit-mask per
+//! function, checked in one place ([`Instance::run`](super::instance::Instance::run)).
+//!
+//! Model Exchange, when it comes, adds its states (EventMode,
+//! ContinuousTimeMode) as further bits of [`Mode`] and its functions as
+//! further [`Call`]s; a function both interfaces have keeps one mask that
+//! covers the states of both, as in the Reference FMUs, so instances of
+//! either kind are checked by the same table.
 
 use serde::{Deserialize, Serialize};
 

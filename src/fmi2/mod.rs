@@ -2,21 +2,28 @@
 //!
 //! Layers, following the Reference FMUs: [`ffi`] is the C glue (the 34
 //! exported functions), [`instance`] the state machine and the operations
-//! behind each function, `simulation` the model part an FMU state saves,
-//! [`variables`] the variable table generated from
-//! `modelDescription/variables.toml` and its binding to the model,
-//! [`fmu_state`] saving and serializing states.
+//! behind each function (its child `cosim` the Co-Simulation ones),
+//! `simulation` the model part an FMU state saves, [`variables`] the
+//! variable table generated from `modelDescription/variables.toml` and its
+//! binding to `settings` and the model, [`fmu_state`] saving and
+//! serializing states, `registry` the live instances and states behind the
+//! importer's handles.
+//!
+//! Imports go one way (tests/module_imports.rs checks it): types ->
+//! machine, outcome, registry -> settings -> variables -> simulation ->
+//! fmu_state, logger -> instance (-> its child cosim) -> ffi.
 
 // The C names of the FMI headers (fmi2OK, fmi2CoSimulation, ...) are kept.
 #![allow(non_upper_case_globals)]
 
-mod cosim;
 pub mod ffi;
 pub mod fmu_state;
 pub mod instance;
 mod logger;
 pub mod machine;
 mod outcome;
+mod registry;
+mod settings;
 mod simulation;
 pub mod types;
 pub mod variables;

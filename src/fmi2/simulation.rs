@@ -2,9 +2,9 @@
 //! actuator, with the rules for reading and writing variables. This is what
 //! an FMU state saves; it knows nothing of C, loggers or call masks.
 
-use super::instance::MAX_INPUT_RATE;
 use super::machine::Mode;
 use super::outcome::{Failure, Outcome};
+use super::settings::Settings;
 use super::variables::{binding, Binding, Input, Var};
 use crate::physics::{Actuator, Branch, EnergyBalance, Inputs, Outputs, Parameters, KELVIN_OFFSET};
 use crate::solver::SolverConfig;
@@ -12,26 +12,15 @@ use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use std::cmp::Ordering;
 
+/// The largest |derivative| fmi2SetRealInputDerivatives accepts, in SI
+/// units per second (V/s, K/s, N/s). Far beyond anything physical for this
+/// actuator (a 1 s ramp of 1e12 V or N), yet small enough that the output
+/// derivatives computed from it stay finite.
+pub const MAX_INPUT_RATE: f64 = 1e12;
+
 /// Relative tolerance on the communication point (then the instance time
 /// is used, so rounding in the master's time cannot make the FMU drift).
 const TIME_MATCH: f64 = 1e-12;
-
-/// The values a master may set before initialization.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Settings {
-    /// Table 1; its `ambient_temperature` is replaced by the input's value
-    /// at fmi2ExitInitializationMode.
-    pub params: Parameters,
-    pub relative_tolerance: f64,
-    pub max_wire_temperature: f64,
-    /// Validity limit of |voltage| (V): beyond it a warning, once per crossing.
-    pub max_voltage: f64,
-    /// Yield strength of the wire (Pa): a step ending above it is discarded.
-    pub yield_stress: f64,
-    /// `relative_tolerance` was set explicitly: it then wins over the
-    /// tolerance of fmi2SetupExperiment.
-    pub tolerance_set: bool,
-}
 
 /// Everything needed to continue a simulation bit-identically.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -71,14 +60,7 @@ impl Simulation {
         };
         let mut sim = Self {
             mode: Mode::Instantiated,
-            settings: Settings {
-                params: Parameters::table1(),
-                relative_tolerance: 0.0,
-                max_wire_temperature: 0.0,
-                max_voltage: 0.0,
-                yield_stress: 0.0,
-                tolerance_set: false,
-            },
+            settings: Settings::unset(Parameters::table1()),
             inputs: zero,
             rates: zero,
             start_time: 0.0,

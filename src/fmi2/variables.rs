@@ -4,7 +4,7 @@
 //! `binding` matches every [`Var`] exhaustively: a variable added to the
 //! TOML without saying what it is bound to does not compile.
 
-use super::simulation::Settings;
+use super::settings::Settings;
 use crate::physics::{InputSensitivities, Inputs, OutputRates, Outputs};
 
 /// One row of the interface, as in modelDescription.xml.
@@ -204,7 +204,6 @@ impl Var {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi2::simulation::Simulation;
     use crate::physics::params::LEVEL_NAMES;
     use crate::physics::Parameters;
 
@@ -265,7 +264,7 @@ mod tests {
         let mut seen = 0;
         for var in Var::ALL {
             let name = var.spec().name;
-            let mut settings = Simulation::start().settings;
+            let mut settings = Settings::unset(Parameters::table1());
             let mut expected = settings.params;
             let value = 7.0;
             match binding(var) {

@@ -15,31 +15,31 @@
 //!   validity (see [`Instance::warn`]) returns fmi2Warning with a message in
 //!   logStatusWarning; its effect stands and the state does not change.
 
+mod cosim;
+
 use super::fmu_state;
 use super::logger::{Category, Logger};
 use super::machine::{mode_names, Call, Mode};
 use super::outcome::{Failure, Outcome};
+use super::registry::{try_lock, Registry};
 use super::simulation::Simulation;
 use super::types::*;
 use super::variables::{Var, GUID};
 use std::ffi::CStr;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Marks a live instance (a cheap guard against foreign or freed pointers).
-const LIVE: u64 = 0x534d_415f_494e_5354;
+/// The live instances: an `fmi2Component` is a handle of this registry
+/// (see [`super::registry`]), never an address the FMU dereferences.
+static INSTANCES: Registry<Instance> = Registry::new(0x5AC7);
 
 /// The next instance id (the owner of the FMU states an instance allocates).
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
-/// The largest |derivative| fmi2SetRealInputDerivatives accepts, in SI
-/// units per second (V/s, K/s, N/s). Far beyond anything physical for this
-/// actuator (a 1 s ramp of 1e12 V or N), yet small enough that the output
-/// derivatives computed from it stay finite.
-pub(super) const MAX_INPUT_RATE: f64 = 1e12;
-
 /// An FMU instance (what an `fmi2Component` points to).
 pub struct Instance {
-    live: u64,
+    /// False once fmi2FreeInstance has run (a call that found the instance
+    /// before it was unregistered then does nothing).
+    live: bool,
     /// Owner id of the FMU states this instance allocated.
     id: u64,
     logger: Logger,
@@ -63,7 +63,7 @@ impl Instance {
     /// fmi2Instantiate: `None` (after logging why, where there is a logger)
     /// for missing callbacks or logger, an empty name, a GUID that is not
     /// ours, or Model Exchange.
-    pub fn instantiate(r: &Request) -> Option<Box<Instance>> {
+    pub fn instantiate(r: &Request) -> Option<Instance> {
         let name = r
             .name
             .map(|n| n.to_string_lossy().into_owned())
@@ -80,28 +80,47 @@ impl Instance {
         let resource_location = r
             .resource_location
             .map(|s| s.to_string_lossy().into_owned());
-        let instance = Box::new(Instance {
-            live: LIVE,
+        let instance = Instance {
+            live: true,
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             logger,
             resource_location: resource_location.unwrap_or_default(),
             sim: Simulation::start(),
             warnings: Vec::new(),
-        });
+        };
         instance.event(&format!("fmi2Instantiate: instance `{name}` created"));
         Some(instance)
     }
 
-    /// Whether this points to a live instance.
-    pub fn is_live(&self) -> bool {
-        self.live == LIVE
+    /// Registers the instance: its handle is the importer's `fmi2Component`.
+    pub fn register(self) -> fmi2Component {
+        INSTANCES.insert(self, 0)
     }
 
-    /// Marks the instance dead before it is dropped (fmi2FreeInstance) and
-    /// frees the FMU states it allocated that are still held (FMI 2.0: it
-    /// "frees all the allocated memory ... allocated by the functions of the
-    /// FMU interface").
-    pub fn retire(&mut self) {
+    /// Runs `f` on the live instance behind the component `c`; `None` for
+    /// NULL, a foreign or freed component, or an instance a call is still
+    /// running on (re-entered from the logger, or another thread: the
+    /// standard forbids both). The one place a component is resolved.
+    pub fn with_live<R>(c: fmi2Component, f: impl FnOnce(&mut Instance) -> R) -> Option<R> {
+        let shared = INSTANCES.get(c)?;
+        let mut instance = try_lock(&shared)?;
+        instance.live.then(|| f(&mut instance))
+    }
+
+    /// fmi2FreeInstance: unregisters and frees a live instance (in any
+    /// state); anything else is left alone.
+    pub fn free(c: fmi2Component) {
+        let retired = Self::with_live(c, Instance::retire);
+        if retired.is_some() {
+            INSTANCES.remove(c);
+        }
+    }
+
+    /// Marks the instance dead before it is freed and frees the FMU states
+    /// it allocated that are still held (FMI 2.0: fmi2FreeInstance "frees
+    /// all the allocated memory ... allocated by the functions of the FMU
+    /// interface").
+    fn retire(&mut self) {
         let freed = fmu_state::free_all(self.id);
         if freed > 0 {
             self.event(&format!(
@@ -109,7 +128,7 @@ impl Instance {
             ));
         }
         self.event("fmi2FreeInstance: instance freed");
-        self.live = 0;
+        self.live = false;
     }
 
     /// The instance name given to fmi2Instantiate.
@@ -161,7 +180,7 @@ impl Instance {
 
     /// Makes the running call return fmi2Warning with `message` (if it
     /// succeeds otherwise).
-    pub(super) fn warn(&mut self, message: Option<String>) {
+    fn warn(&mut self, message: Option<String>) {
         self.warnings.extend(message);
     }
 
@@ -191,7 +210,7 @@ impl Instance {
     }
 
     /// Logs an fmi2OK message in logEvents.
-    pub(super) fn event(&self, message: &str) {
+    fn event(&self, message: &str) {
         self.logger.log(fmi2OK, Category::Events, message);
     }
 
@@ -304,38 +323,33 @@ impl Instance {
         )))
     }
 
-    /// fmi2GetFMUstate.
-    ///
-    /// # Safety
-    /// `reuse` is NULL or a live state of this FMU.
-    pub unsafe fn get_fmu_state(&self, reuse: fmi2FMUstate) -> Outcome<fmi2FMUstate> {
+    /// fmi2GetFMUstate (`reuse`: NULL or a state to overwrite).
+    pub fn get_fmu_state(&self, reuse: fmi2FMUstate) -> Outcome<fmi2FMUstate> {
         fmu_state::store(&self.sim, reuse, self.id)
     }
 
     /// fmi2SetFMUstate: also restores the state machine's state at saving.
-    ///
-    /// # Safety
-    /// `state` is NULL or a live state of this FMU.
-    pub unsafe fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Outcome {
-        self.sim = fmu_state::get(state)?.clone();
+    pub fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Outcome {
+        self.sim = fmu_state::with(state, |saved| saved.clone())?;
+        Ok(())
+    }
+
+    /// fmi2FreeFMUstate: frees `*slot` (any instance's state) and clears it.
+    pub fn free_fmu_state(&mut self, slot: &mut fmi2FMUstate) -> Outcome {
+        fmu_state::free(*slot)?;
+        *slot = std::ptr::null_mut();
         Ok(())
     }
 
     /// fmi2SerializedFMUstateSize.
-    ///
-    /// # Safety
-    /// `state` is NULL or a live state of this FMU.
-    pub unsafe fn serialized_size(&self, state: fmi2FMUstate) -> Outcome<usize> {
-        Ok(fmu_state::serialize(fmu_state::get(state)?).len())
+    pub fn serialized_size(&self, state: fmi2FMUstate) -> Outcome<usize> {
+        fmu_state::with(state, |saved| fmu_state::serialize(saved).len())
     }
 
     /// fmi2SerializeFMUstate: `out` must have the size
     /// fmi2SerializedFMUstateSize gave.
-    ///
-    /// # Safety
-    /// `state` is NULL or a live state of this FMU.
-    pub unsafe fn serialize(&self, state: fmi2FMUstate, out: &mut [u8]) -> Outcome {
-        let bytes = fmu_state::serialize(fmu_state::get(state)?);
+    pub fn serialize(&self, state: fmi2FMUstate, out: &mut [u8]) -> Outcome {
+        let bytes = fmu_state::with(state, |saved| fmu_state::serialize(saved))?;
         if bytes.len() != out.len() {
             return Err(Failure::error(format!(
                 "the buffer has {} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
@@ -349,18 +363,10 @@ impl Instance {
 
     /// fmi2DeSerializeFMUstate: the restored model is checked as a whole
     /// (see [`Simulation::check_restored`]): well-formed bytes can still hold
-    /// an inconsistent state.
-    ///
-    /// # Safety
-    /// `reuse` is NULL or a live state of this FMU.
-    pub unsafe fn deserialize(&self, bytes: &[u8], reuse: fmi2FMUstate) -> Outcome<fmi2FMUstate> {
+    /// an inconsistent state. `reuse`: NULL or a state to overwrite.
+    pub fn deserialize(&self, bytes: &[u8], reuse: fmi2FMUstate) -> Outcome<fmi2FMUstate> {
         let sim = fmu_state::deserialize(bytes)?;
         fmu_state::store(&sim, reuse, self.id)
-    }
-
-    /// The model part, for the co-simulation operations (see `cosim`).
-    pub(super) fn sim(&mut self) -> &mut Simulation {
-        &mut self.sim
     }
 }
 
@@ -389,7 +395,7 @@ fn check_request(r: &Request, name: &str) -> Result<(), String> {
 /// fmi2GetRealOutputDerivatives, fmi2GetDirectionalDerivative): a NaN or
 /// infinite value is an error naming the variable, never a result. `what`
 /// says which quantity of the variable it is (e.g. "the derivative of ").
-pub(super) fn finite(vars: &[Var], values: &[f64], what: &str) -> Outcome {
+fn finite(vars: &[Var], values: &[f64], what: &str) -> Outcome {
     match vars.iter().zip(values).find(|(_, v)| !v.is_finite()) {
         None => Ok(()),
         Some((var, v)) => Err(Failure::error(format!(
@@ -401,7 +407,7 @@ pub(super) fn finite(vars: &[Var], values: &[f64], what: &str) -> Outcome {
 }
 
 /// The variables of a list of value references; an unknown one is an error.
-pub(super) fn resolve(vrs: &[fmi2ValueReference]) -> Outcome<Vec<Var>> {
+fn resolve(vrs: &[fmi2ValueReference]) -> Outcome<Vec<Var>> {
     let one = |&vr: &fmi2ValueReference| {
         Var::from_vr(vr).ok_or_else(|| Failure::error(format!("unknown value reference {vr}")))
     };

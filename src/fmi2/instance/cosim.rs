@@ -1,20 +1,22 @@
 //! The Co-Simulation operations of an instance: stepping, input and output
-//! derivatives, directional derivatives and the status queries.
+//! derivatives, directional derivatives and the status queries. A child of
+//! [`instance`](super), so it uses the instance's private helpers; a future
+//! Model Exchange module sits beside it the same way.
 
-use super::instance::{finite, resolve, Instance};
-use super::outcome::{Failure, Outcome};
-use super::types::*;
+use super::{finite, resolve, Instance};
+use crate::fmi2::outcome::{Failure, Outcome};
+use crate::fmi2::types::*;
 
 impl Instance {
     /// fmi2DoStep. `noSetFMUStatePriorToCurrentPoint` needs no action: a
     /// state, once saved, is independent of the instance. fmi2Warning (the
     /// step is done) when a ramped voltage crosses max_voltage in the step.
     pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
-        let (before, after) = self.sim().do_step(t, h)?;
-        let warning = self.sim().voltage_warning();
+        let (before, after) = self.sim.do_step(t, h)?;
+        let warning = self.sim.voltage_warning();
         self.warn(warning);
         if before != after {
-            let now = self.sim().time;
+            let now = self.sim.time;
             self.event(&format!(
                 "fmi2DoStep: transformation branch {before:?} -> {after:?} in the step to t = {now} s"
             ));
@@ -33,12 +35,12 @@ impl Instance {
         values: &[f64],
     ) -> Outcome {
         let vars = resolve(vrs)?;
-        let mut next = self.sim().clone();
+        let mut next = self.sim.clone();
         for ((&var, &order), &value) in vars.iter().zip(orders).zip(values) {
             next.set_input_rate(var, order, value)?;
         }
         next.apply_inputs()?;
-        *self.sim() = next;
+        self.sim = next;
         Ok(())
     }
 
@@ -50,7 +52,7 @@ impl Instance {
         out: &mut [f64],
     ) -> Outcome {
         let vars = resolve(vrs)?;
-        let values = self.sim().output_rates(&vars, orders)?;
+        let values = self.sim.output_rates(&vars, orders)?;
         finite(&vars, &values, "the derivative of ")?;
         out.copy_from_slice(&values);
         Ok(())
@@ -65,7 +67,7 @@ impl Instance {
         dv_unknown: &mut [f64],
     ) -> Outcome {
         let (u, k) = (resolve(unknowns)?, resolve(knowns)?);
-        let values = self.sim().directional(&u, &k, dv_known)?;
+        let values = self.sim.directional(&u, &k, dv_known)?;
         finite(&u, &values, "the directional derivative of ")?;
         dv_unknown.copy_from_slice(&values);
         Ok(())
@@ -81,7 +83,7 @@ impl Instance {
     /// a discarded step: the start of that step).
     pub fn real_status(&mut self, kind: fmi2StatusKind) -> Outcome<f64> {
         match kind {
-            fmi2LastSuccessfulTime => Ok(self.sim().time),
+            fmi2LastSuccessfulTime => Ok(self.sim.time),
             _ => Err(unavailable(kind, "fmi2Real")?),
         }
     }
