@@ -9,7 +9,7 @@
 #   scripts/fuzz.sh [N] [SEED]
 #
 # Replay one failing sequence: SMA_FUZZ_ONLY=k SMA_FUZZ_VERBOSE=1
-#   cargo test -p sma-actuator --profile fast-release --test hardening_sequences random -- --nocapture
+#   cargo test --workspace --profile fast-release --test hardening_sequences random -- --nocapture
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,5 +20,6 @@ if [ -n "${2:-}" ]; then
     export SMA_FUZZ_SEED="$2"
 fi
 start=$(date +%s)
-cargo test -p sma-actuator --profile fast-release --test hardening_sequences random_call_sequences -- --nocapture --test-threads=1
+# --workspace: the features of scripts/test.sh's build, whose artefacts it reuses.
+cargo test --workspace --profile fast-release --test hardening_sequences random_call_sequences -- --nocapture --test-threads=1
 echo "fuzz: $n sequences in $(( $(date +%s) - start )) s (build included)"

@@ -8,7 +8,8 @@
 #   scripts/memcheck.sh [CYCLES]     (default 10000; CI passes e.g. 200)
 #
 # Builds with `cargo test --profile fast-release` (release code without
-# LTO) into CARGO_TARGET_DIR (default target).
+# LTO) into CARGO_TARGET_DIR (default target); --workspace: the features of
+# scripts/test.sh's build, whose artefacts it reuses.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,12 +20,12 @@ if ! command -v valgrind >/dev/null 2>&1; then
     apt-get install -y valgrind
 fi
 
-exe=$(cargo test -p sma-actuator --profile fast-release --test hardening_memory --no-run --message-format=json 2>/dev/null \
+exe=$(cargo test --workspace --profile fast-release --test hardening_memory --no-run --message-format=json 2>/dev/null \
     | grep '"name":"hardening_memory"' \
     | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)
 if [ -z "$exe" ] || [ ! -x "$exe" ]; then
     echo "memcheck: could not build tests/hardening_memory.rs" >&2
-    cargo test -p sma-actuator --profile fast-release --test hardening_memory --no-run
+    cargo test --workspace --profile fast-release --test hardening_memory --no-run
     exit 1
 fi
 
