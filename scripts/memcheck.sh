@@ -9,7 +9,8 @@
 #   scripts/memcheck.sh [CYCLES]     (default 10000; CI passes e.g. 200)
 #
 # Builds with `cargo test --profile fast-release` (release code without
-# LTO) into CARGO_TARGET_DIR (default target).
+# LTO) into CARGO_TARGET_DIR (default target); --workspace: the features of
+# scripts/test.sh's build, whose artefacts it reuses.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -24,12 +25,12 @@ fi
 # The test executable of tests/NAME.rs (built here if needed).
 test_exe() {
     local exe
-    exe=$(cargo test -p sma-actuator --profile fast-release --test "$1" --no-run --message-format=json 2>/dev/null \
+    exe=$(cargo test --workspace --profile fast-release --test "$1" --no-run --message-format=json 2>/dev/null \
         | grep "\"name\":\"$1\"" \
         | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)
     if [ -z "$exe" ] || [ ! -x "$exe" ]; then
         echo "memcheck: could not build tests/$1.rs" >&2
-        cargo test -p sma-actuator --profile fast-release --test "$1" --no-run >&2
+        cargo test --workspace --profile fast-release --test "$1" --no-run >&2
         exit 1
     fi
     echo "$exe"
