@@ -86,6 +86,7 @@ pub fn parameter_table(spec: &Interface) -> Result<String, String> {
 fn table1(out: &mut String, entries: &[Entry]) -> Result<(), String> {
     out.push_str(
         "/// Table 1 of the paper in SI units: the start values of variables.toml.\n\
+         #[allow(clippy::approx_constant)] // the exact literals of variables.toml\n\
          const TABLE1: Parameters = Parameters {\n",
     );
     for e in entries.iter().filter(|e| e.field.1.is_none()) {
@@ -147,6 +148,7 @@ fn parameters(out: &mut String, entries: &[Entry]) -> Result<(), String> {
     out.push_str(
         "/// Every parameter of the model (name, unit, Table 1 value, plausible\n\
          /// range, field), in the order of variables.toml.\n\
+         #[allow(clippy::approx_constant)] // the exact literals of variables.toml (π/2)\n\
          pub const PARAMETERS: &[ParameterSpec] = &[\n",
     );
     for e in entries {
