@@ -93,7 +93,7 @@ impl<const N: usize> Radau5<N> {
         } else {
             [SVector::zeros(); 3]
         };
-        let mut w = to_eigenbasis(&z);
+        let mut w = to_eigenbasis(&z[0], &z[1], &z[2]);
         // Relax the carried contraction estimate towards 1 (a fixed point:
         // skip the pow once there, the steady state of short equal steps).
         if self.contraction != 1.0 {
@@ -162,7 +162,7 @@ impl<const N: usize> Radau5<N> {
         {
             return Err(NewtonFail::NONFINITE);
         }
-        let [q1, q2, q3] = to_eigenbasis(&[k1, k2, k3]);
+        let [q1, q2, q3] = to_eigenbasis(&k1, &k2, &k3);
         let [w1, w2, w3] = w;
         let mut r1 = q1 - w1 * s.real;
         let r2 = q2 - w2 * s.alpha + w3 * s.beta;

@@ -5,7 +5,7 @@
 use super::control::{Failures, Plan, Proposal, LU_REUSE_RTOL};
 use super::dense::Collocation;
 use super::events::crossed;
-use super::newton::{NewtonFail, Stages};
+use super::newton::NewtonFail;
 use super::radau5::Radau5;
 use super::run::{Attempt, Run};
 use crate::solver::{OdeSystem, Outcome, SolverError, MAX_EVENTS};
@@ -172,9 +172,17 @@ impl<const N: usize> Radau5<N> {
     ) -> Result<Attempt, SolverError> {
         let plan = self.plan(run.target - *t, *t);
         let t_new = if plan.lands { run.target } else { *t + plan.h };
-        let Some(st) = self.stages(sys, run, (*t, &*y), plan.h, t_new)? else {
+        if !self.refresh_matrices(sys, run, (*t, &*y), plan.h)? {
             return Ok(Attempt::Rejected);
+        }
+        let st = match self.newton(sys, *t, y, plan.h, t_new) {
+            Ok(st) => st,
+            Err(fail) => {
+                self.after_failure(*t, plan.h, fail, run.fresh_jac, &mut run.fails)?;
+                return Ok(Attempt::Rejected);
+            }
         };
+        run.fails = Failures::default();
         let y_new = *y + st.z[2];
         let err = self.error_estimate(sys, *t, y, &y_new, &run.f0, plan.h, &st);
         let proposal = Proposal::new(err, st.iters, plan.h);
@@ -192,17 +200,16 @@ impl<const N: usize> Radau5<N> {
         self.finish_step(sys, run, (t, y), (t_new, y_new), &plan)
     }
 
-    /// The stages of a step of size `h` from `(t, y)` ending at `t_new`, with
-    /// the Jacobian and LU factors refreshed as needed; `None` if Newton (or
-    /// the factorisation) failed and the step is to be retried smaller.
-    fn stages<S: OdeSystem<N>>(
+    /// The Jacobian at `(t, y)` and the LU factors for step size `h`, each
+    /// refreshed if it does not serve; false if a factorisation failed (the
+    /// failure is booked, the step is to be retried smaller).
+    fn refresh_matrices<S: OdeSystem<N>>(
         &mut self,
         sys: &S,
         run: &mut Run<N>,
         (t, y): (f64, &SVector<f64, N>),
         h: f64,
-        t_new: f64,
-    ) -> Result<Option<Stages<N>>, SolverError> {
+    ) -> Result<bool, SolverError> {
         if !self.jac_ok {
             self.jac = self.jacobian(sys, t, y, &run.f0)?;
             self.jac_ok = true;
@@ -214,19 +221,10 @@ impl<const N: usize> Radau5<N> {
             if !self.factor(h) {
                 // Singular: treated as a diverged iteration.
                 self.after_failure(t, h, NewtonFail::DIVERGED, run.fresh_jac, &mut run.fails)?;
-                return Ok(None);
+                return Ok(false);
             }
         }
-        match self.newton(sys, t, y, h, t_new) {
-            Ok(st) => {
-                run.fails = Failures::default();
-                Ok(Some(st))
-            }
-            Err(fail) => {
-                self.after_failure(t, h, fail, run.fresh_jac, &mut run.fails)?;
-                Ok(None)
-            }
-        }
+        Ok(true)
     }
 
     /// An accepted step to `(t_new, y_new)`: land a re-step on its event,
@@ -239,7 +237,8 @@ impl<const N: usize> Radau5<N> {
         (t_new, y_new): (f64, SVector<f64, N>),
         plan: &Plan,
     ) -> Result<Attempt, SolverError> {
-        if plan.lands {
+        // (`is_some` first: `take` would move the whole option every step.)
+        if plan.lands && run.restep.is_some() {
             if let Some(re) = run.restep.take() {
                 return self.land_on_event(sys, run, (t, y), (t_new, y_new), re);
             }

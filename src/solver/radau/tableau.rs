@@ -46,8 +46,11 @@ pub(super) type Triple<const N: usize> = [SVector<f64, N>; 3];
 
 /// `(T⁻¹ ⊗ I) v`: stage basis to eigenbasis.
 #[inline(always)]
-pub(super) fn to_eigenbasis<const N: usize>(v: &Triple<N>) -> Triple<N> {
-    let [v1, v2, v3] = v;
+pub(super) fn to_eigenbasis<const N: usize>(
+    v1: &SVector<f64, N>,
+    v2: &SVector<f64, N>,
+    v3: &SVector<f64, N>,
+) -> Triple<N> {
     [
         v1 * TI11 + v2 * TI12 + v3 * TI13,
         v1 * TI21 + v2 * TI22 + v3 * TI23,
