@@ -5,6 +5,7 @@ mod fmi_support;
 
 use fmi2_importer::{Instance, Status};
 use fmi_support::*;
+use sma_actuator::fmi2::fmu_state::fnv1a;
 use sma_actuator::fmi2::variables::vr;
 
 /// Heats for 3 s so the state has history (a transformation under way).
@@ -155,17 +156,12 @@ fn every_single_bit_flip_is_rejected() {
 #[test]
 fn a_checksummed_but_undecodable_payload_is_rejected() {
     // A valid header around a payload that is not a snapshot: built by
-    // hand with the same FNV-1a the format uses.
+    // hand with the format's own FNV-1a.
     let good = serialized();
     let payload = br#"{"not":"a snapshot"}"#;
-    let fnv = |b: &[u8]| {
-        b.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &x| {
-            (h ^ u64::from(x)).wrapping_mul(0x100_0000_01b3)
-        })
-    };
     let mut bytes = good[..20].to_vec();
     bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    bytes.extend_from_slice(&fnv(payload).to_le_bytes());
+    bytes.extend_from_slice(&fnv1a(payload).to_le_bytes());
     bytes.extend_from_slice(payload);
     rejects(&bytes, "undecodable payload");
 }

@@ -19,9 +19,8 @@ mod fmi_support;
 use fmi2_importer::{Instance, Status};
 use fmi_support::rng::SplitMix64;
 use fmi_support::*;
+use sma_actuator::fmi2::fmu_state::{fnv1a, HEADER, MAGIC};
 use sma_actuator::fmi2::variables::{vr, VARIABLES};
-
-const HEADER: usize = 36;
 
 fn cases() -> u64 {
     std::env::var("SMA_STATE_FUZZ_CASES")
@@ -43,12 +42,6 @@ impl Rng {
     fn bytes(&mut self, n: usize) -> Vec<u8> {
         (0..n).map(|_| self.next() as u8).collect()
     }
-}
-
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
 }
 
 fn word(bytes: &[u8], at: usize) -> u64 {
@@ -84,8 +77,10 @@ fn valid_states() -> Vec<(&'static str, Vec<u8>)> {
     out
 }
 
-/// The layout this test knows; a change of the format must update it.
+/// The layout this test knows, spelt out rather than taken from the crate:
+/// a change of the format must update it.
 fn check_layout(bytes: &[u8]) {
+    assert_eq!(HEADER, 36, "header length");
     assert_eq!(&bytes[..8], b"SMAFMUS\0", "magic");
     assert_eq!(
         u32::from_le_bytes(bytes[8..12].try_into().unwrap()),
@@ -230,7 +225,7 @@ fn random_bytes_are_rejected() {
         // A third with the right magic, a third with the whole valid header
         // (payload length and checksum then lie).
         match k % 3 {
-            1 if n >= 8 => b[..8].copy_from_slice(b"SMAFMUS\0"),
+            1 if n >= 8 => b[..8].copy_from_slice(&MAGIC),
             2 if n >= HEADER => b[..HEADER].copy_from_slice(&valid[..HEADER]),
             _ => {}
         }

@@ -22,9 +22,13 @@ use super::simulation::Simulation;
 use super::types::fmi2FMUstate;
 use super::variables::GUID;
 
-const MAGIC: [u8; 8] = *b"SMAFMUS\0";
-const VERSION: u32 = 1;
-const HEADER: usize = 8 + 4 + 8 + 8 + 8;
+/// The first 8 bytes of a serialized state.
+pub const MAGIC: [u8; 8] = *b"SMAFMUS\0";
+/// The format version this FMU writes and reads.
+pub const VERSION: u32 = 1;
+/// The header's length in bytes: magic, version, GUID hash, payload length,
+/// payload checksum (the payload starts here).
+pub const HEADER: usize = 8 + 4 + 8 + 8 + 8;
 
 /// A saved state as the importer holds it (behind a handle of [`STATES`]).
 pub struct FmuState {
@@ -155,8 +159,9 @@ fn word(bytes: &[u8], at: usize) -> u64 {
     u64::from_le_bytes(bytes[at..at + 8].try_into().expect("8 bytes"))
 }
 
-/// FNV-1a, 64 bit: a checksum against accidents, not an adversary.
-fn fnv1a(bytes: &[u8]) -> u64 {
+/// FNV-1a, 64 bit: a checksum against accidents, not an adversary (the
+/// GUID hash and the payload checksum of the header).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
     })
