@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Call-sequence fuzzing of the FMU's C API (tests/hardening_sequences.rs):
+# Call-sequence fuzzing of the FMU's C API (tests/hardening_sequences/):
 # N seeded random sequences (default 100000) of up to 40 calls of all 34
 # fmi2 functions, in release code (the fast-release profile: no LTO), on
 # all cores; prints the figures (sequences, calls, bad calls tried by kind,

@@ -1,0 +1,93 @@
+//! What the fuzzer found, as plain tests.
+
+use crate::fmi_support::{self, OUTPUTS};
+use crate::harness::spec_of;
+use sma_actuator::fmi2::variables::{vr, VARIABLES};
+
+/// Found by the fuzzer (sequence 47225 of the default seed: `wire_length`
+/// = 1.8e308 in Initialization Mode, then fmi2GetReal(current) = NaN with
+/// fmi2OK). Every Real parameter in turn set to extreme finite values:
+/// an fmi2OK fmi2GetReal of the outputs and locals, in Initialization Mode
+/// and after fmi2ExitInitializationMode, must be finite (else the set,
+/// the get or the exit must fail with a message).
+#[test]
+fn extreme_finite_parameters_never_give_non_finite_outputs_with_ok() {
+    use fmi2_importer::Status;
+    use fmi_support::initializing;
+    let observed: Vec<u32> = VARIABLES
+        .iter()
+        .filter(|v| v.type_name == "Real" && matches!(v.causality, "output" | "local"))
+        .map(|v| v.value_reference)
+        .collect();
+    let name = |vr: u32| spec_of(vr).map_or("?", |s| s.name);
+    let mut bad = Vec::new();
+    for p in VARIABLES
+        .iter()
+        .filter(|v| v.type_name == "Real" && v.causality == "parameter")
+    {
+        for value in [f64::MAX, -f64::MAX, 1e300, -1e300, 5e-324, 1e-300] {
+            let mut i = initializing("extreme");
+            if i.set_real(&[p.value_reference], &[value]) != Status::Ok {
+                continue;
+            }
+            for (when, ok) in [("in Initialization Mode", true), ("after exit", false)] {
+                if !ok && i.exit_initialization_mode() != Status::Ok {
+                    break;
+                }
+                if let Ok(v) = i.get_real(&observed) {
+                    let nonfinite: Vec<String> = v
+                        .iter()
+                        .zip(&observed)
+                        .filter(|(x, _)| !x.is_finite())
+                        .map(|(x, &vr)| format!("{} = {x}", name(vr)))
+                        .collect();
+                    if !nonfinite.is_empty() {
+                        bad.push(format!(
+                            "{} = {value:e} {when}: {}",
+                            p.name,
+                            nonfinite.join(", ")
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{} cases:\n{}", bad.len(), bad.join("\n"));
+}
+
+/// Found by the fuzzer (sequence 94348 of the default seed): a finite but
+/// huge seed in fmi2GetDirectionalDerivative overflows to -inf, returned
+/// with fmi2OK.
+#[test]
+fn huge_directional_seed_never_gives_non_finite_with_ok() {
+    use fmi2_importer::Status;
+    let i = fmi_support::initializing("seed");
+    match i.directional_derivative(&[vr::STRESS], &[vr::LOAD_FORCE], &[-f64::MAX]) {
+        Ok(v) => assert!(v[0].is_finite(), "fmi2OK with dvUnknown = {}", v[0]),
+        Err(s) => assert_ne!(s, Status::Fatal),
+    }
+}
+
+/// Found by the fuzzer (sequence 72416 of the default seed): a finite but
+/// huge input derivative is accepted, then fmi2GetRealOutputDerivatives
+/// gives NaN with fmi2OK.
+#[test]
+fn huge_input_derivative_never_gives_non_finite_output_rates_with_ok() {
+    use fmi2_importer::Status;
+    let mut i = fmi_support::ready("rate");
+    if i.set_real_input_derivatives(&[vr::LOAD_FORCE], &[1], &[f64::MAX]) != Status::Ok {
+        return; // rejected: fine
+    }
+    match i.get_real_output_derivatives(&OUTPUTS, &[1; OUTPUTS.len()]) {
+        Ok(v) => {
+            let bad: Vec<String> = v
+                .iter()
+                .zip(OUTPUTS)
+                .filter(|(x, _)| !x.is_finite())
+                .map(|(x, vr)| format!("{} = {x}", spec_of(vr).map_or("?", |s| s.name)))
+                .collect();
+            assert!(bad.is_empty(), "fmi2OK with {}", bad.join(", "));
+        }
+        Err(s) => assert_ne!(s, Status::Fatal),
+    }
+}

@@ -1,0 +1,86 @@
+//! Call-sequence fuzzing of the C API (issue 5): seeded random sequences of
+//! all 34 `fmi2*` functions, driven through the importer's raw function
+//! pointers into the built cdylib, with random value references (valid,
+//! unknown, huge), random values (NaN, ±inf, denormals, ±1e300, 0), random
+//! step sizes and communication points, NULL pointers wherever the API takes
+//! one, foreign pointers where an FMU state or a component is expected, and
+//! counts shorter than the arrays passed (never longer: that would be the
+//! importer's undefined behaviour, not the FMU's).
+//!
+//! Properties checked on every call:
+//! - no crash, no panic across the boundary: a status is one of OK,
+//!   Warning, Discard, Error (fmi2Fatal, the panic status, is a failure);
+//! - a call on an instance that returns anything but OK has logged at least
+//!   one message with that status naming the function (unless the importer
+//!   switched that log category off), and an OK call logs no error;
+//! - a call the state machine does not allow in the instance's state is an
+//!   fmi2Error; NULL and foreign components get fmi2Error;
+//! - fmi2GetReal (and every other call returning Reals) gives finite values
+//!   whenever it returns OK, and an OK get or set only names variables of
+//!   that type; nothing is written past the count passed;
+//! - fmi2Instantiate returns an instance exactly for valid arguments;
+//! - at the end of each sequence, fmi2Reset then a fixed reference run
+//!   (7 V, fmi2DoStep 0.1 s × 50) gives outputs bit-identical to a fresh
+//!   instance's.
+//!
+//! Deterministic: sequence `k` is generated from SplitMix64 seeded with
+//! (`SMA_FUZZ_SEED`, k). `SMA_FUZZ_CASES` sequences (default 1000) of up to
+//! `SMA_FUZZ_LEN` calls (default 40) run on `SMA_FUZZ_THREADS` threads
+//! (default: the cores). A failing sequence is shrunk (calls removed while
+//! it still fails) and printed; `SMA_FUZZ_ONLY=k` replays sequence k alone,
+//! `SMA_FUZZ_VERBOSE=1` prints every call before it is made (for a crash).
+//! `scripts/fuzz.sh N` runs N sequences in release and prints the figures.
+
+//!
+//! The parts: [`model`] (the interface's functions, the calls an ordinary
+//! importer makes next in each state, the state each call leads to; the
+//! allowed calls come from the crate's `machine` table), [`generator`]
+//! (seeded sequences of ops), [`harness`] (runs an op with its arguments
+//! and checks the properties), [`shrinker`] (replay and shrink a failing
+//! sequence), [`runner`] (the parallel run with its watchdog), [`bugs`]
+//! (what the fuzzer found, as plain tests).
+
+// The C names of the FMI headers (fmi2OK, ...) are kept.
+#![allow(non_upper_case_globals)]
+
+#[path = "../fmi_support/mod.rs"]
+mod fmi_support;
+
+mod bugs;
+mod figures;
+mod generator;
+mod harness;
+mod logger;
+mod model;
+mod runner;
+mod shrinker;
+
+use fmi2_importer::types::*;
+use harness::{fresh_reference, reference_run, Harness};
+use sma_actuator::fmi2::variables::vr;
+use std::sync::{Arc, Mutex};
+
+#[test]
+fn random_call_sequences_never_crash_and_always_answer() {
+    runner::run();
+}
+
+#[test]
+fn reset_after_a_run_is_bit_identical_to_a_fresh_instance() {
+    // The last property on its own: a long heated run, then fmi2Reset.
+    let mut h = Harness::new(Arc::new(Mutex::new(String::new())), false);
+    let c = h.instantiate_valid(0, true);
+    let first = unsafe { reference_run(h.f, c) }.expect("first run");
+    assert_eq!(first, fresh_reference());
+    unsafe {
+        assert_eq!((h.f.fmi2SetReal)(c, &vr::LOAD_FORCE, 1, &3.0), fmi2OK);
+        for k in 50..80 {
+            assert_eq!((h.f.fmi2DoStep)(c, k as f64 * 0.1, 0.1, 0), fmi2OK);
+        }
+        assert_eq!((h.f.fmi2Terminate)(c), fmi2OK);
+        assert_eq!((h.f.fmi2Reset)(c), fmi2OK);
+    }
+    let again = unsafe { reference_run(h.f, c) }.expect("run after reset");
+    assert_eq!(again, fresh_reference());
+    h.retire(0).unwrap();
+}
