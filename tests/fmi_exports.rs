@@ -3,7 +3,11 @@
 //! symbol newer than this machine's, NEEDED only libc/libm/libgcc_s/ld-linux.
 //!
 //! The script needs binutils (nm, objdump, readelf); without them the tests
-//! print why and pass without checking.
+//! print why and pass without checking, except where the environment
+//! variable `CI` is set (to anything but empty or `false`): there a missing
+//! tool fails the test, so that CI never passes a check it did not run.
+//! Linux only: the checks are of an ELF binary.
+#![cfg(target_os = "linux")]
 
 mod fmi_support;
 
@@ -30,6 +34,18 @@ fn missing_tool() -> Option<String> {
     None
 }
 
+/// Whether the test cannot run here: `Some` reason prints and skips, but
+/// fails under CI (`CI` set), where every check must run.
+fn cannot_run(why: Option<String>) -> bool {
+    let Some(why) = why else {
+        return false;
+    };
+    let ci = std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false");
+    assert!(!ci, "CI is set, so this check must run, but {why}");
+    println!("skipped: {why}");
+    true
+}
+
 fn check(args: &[&Path]) -> Output {
     Command::new("bash")
         .arg(script())
@@ -44,8 +60,7 @@ fn text(o: &Output) -> String {
 
 #[test]
 fn the_fmu_binary_is_portable_and_exports_only_the_fmi_api() {
-    if let Some(why) = missing_tool() {
-        println!("skipped: {why}");
+    if cannot_run(missing_tool()) {
         return;
     }
     let so = fmi_support::library_path();
@@ -67,8 +82,7 @@ fn the_fmu_binary_is_portable_and_exports_only_the_fmi_api() {
 
 #[test]
 fn the_check_rejects_a_library_that_is_not_this_fmu() {
-    if let Some(why) = missing_tool() {
-        println!("skipped: {why}");
+    if cannot_run(missing_tool()) {
         return;
     }
     // libgcc_s, which the FMU needs: found where the loader finds it.
@@ -80,7 +94,7 @@ fn the_check_rejects_a_library_that_is_not_this_fmu() {
             .filter(|l| l.contains("libgcc_s"))
             .find_map(|l| l.split_whitespace().nth(2).map(PathBuf::from))
     }) else {
-        println!("skipped: ldd does not show where libgcc_s is");
+        cannot_run(Some("ldd does not show where libgcc_s is".into()));
         return;
     };
     let out = check(&[&libgcc]);
@@ -100,8 +114,7 @@ fn the_check_rejects_a_library_that_is_not_this_fmu() {
 
 #[test]
 fn the_check_needs_one_existing_file() {
-    if let Some(why) = missing_tool() {
-        println!("skipped: {why}");
+    if cannot_run(missing_tool()) {
         return;
     }
     assert_eq!(check(&[]).status.code(), Some(2));
