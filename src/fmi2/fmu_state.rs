@@ -25,7 +25,7 @@ use super::variables::GUID;
 /// The first 8 bytes of a serialized state.
 pub const MAGIC: [u8; 8] = *b"SMAFMUS\0";
 /// The format version this FMU writes and reads.
-pub const VERSION: u32 = 1;
+const VERSION: u32 = 1;
 /// The header's length in bytes: magic, version, GUID hash, payload length,
 /// payload checksum (the payload starts here).
 pub const HEADER: usize = 8 + 4 + 8 + 8 + 8;
