@@ -145,6 +145,20 @@ impl Harness<'_> {
         let c = unsafe {
             (self.f.fmi2Instantiate)(p(&name_c), ty, p(&guid_c), p(&res_c), cb, visible, logging)
         };
+        self.instantiated(slot, c, valid, callbacks, logging)
+    }
+
+    /// The properties of an fmi2Instantiate's result (an instance exactly
+    /// for valid arguments, an error message for a NULL), and the slot's
+    /// new instance.
+    fn instantiated(
+        &mut self,
+        slot: usize,
+        c: fmi2Component,
+        valid: bool,
+        callbacks: usize,
+        logging: fmi2Boolean,
+    ) -> Result<(), Failed> {
         let messages = self.slots[slot].sink.take();
         self.count(
             Func::Instantiate,

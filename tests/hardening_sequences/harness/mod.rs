@@ -351,41 +351,7 @@ impl Harness<'_> {
             )));
         }
         if on_slot {
-            let enabled = self.slots[slot].categories;
-            let shown = enabled & (category_bit(status) | LOG_ALL) != 0;
-            if status != fmi2OK
-                && shown
-                && !messages
-                    .iter()
-                    .any(|m| m.status == status && m.text.contains(&name))
-            {
-                let texts: Vec<String> = messages
-                    .iter()
-                    .map(|m| format!("{} [{}] {}", status_name(m.status), m.category, m.text))
-                    .collect();
-                return Err(self.fail(format!(
-                    "{name} returned {} without a message with that status naming it; logged {texts:?}",
-                    status_name(status)
-                )));
-            }
-            if status == fmi2OK {
-                if let Some(m) = messages
-                    .iter()
-                    .find(|m| matches!(m.status, fmi2Error | fmi2Fatal))
-                {
-                    return Err(self.fail(format!(
-                        "{name} returned fmi2OK but logged {}: {}",
-                        status_name(m.status),
-                        m.text
-                    )));
-                }
-            }
-            if let Some(m) = messages
-                .iter()
-                .find(|m| !LOG_CATEGORIES.contains(&m.category.as_str()))
-            {
-                return Err(self.fail(format!("{name} logged in unknown category {}", m.category)));
-            }
+            self.check_messages(slot, &name, status, &messages)?;
         }
         if let Effect::Check(why) = &effect {
             if status == fmi2OK || status == fmi2Warning {
@@ -398,6 +364,54 @@ impl Harness<'_> {
         // --- the shadow state machine
         if on_slot {
             self.advance_shadow(func, slot, status, &effect);
+        }
+        Ok(())
+    }
+
+    /// The logging properties of a call on the slot's instance: a status
+    /// other than OK logged with that status naming the function (if its
+    /// category is on), an OK call without an error, known categories only.
+    fn check_messages(
+        &self,
+        slot: usize,
+        name: &str,
+        status: fmi2Status,
+        messages: &[Message],
+    ) -> Result<(), Failed> {
+        let enabled = self.slots[slot].categories;
+        let shown = enabled & (category_bit(status) | LOG_ALL) != 0;
+        if status != fmi2OK
+            && shown
+            && !messages
+                .iter()
+                .any(|m| m.status == status && m.text.contains(name))
+        {
+            let texts: Vec<String> = messages
+                .iter()
+                .map(|m| format!("{} [{}] {}", status_name(m.status), m.category, m.text))
+                .collect();
+            return Err(self.fail(format!(
+                "{name} returned {} without a message with that status naming it; logged {texts:?}",
+                status_name(status)
+            )));
+        }
+        if status == fmi2OK {
+            if let Some(m) = messages
+                .iter()
+                .find(|m| matches!(m.status, fmi2Error | fmi2Fatal))
+            {
+                return Err(self.fail(format!(
+                    "{name} returned fmi2OK but logged {}: {}",
+                    status_name(m.status),
+                    m.text
+                )));
+            }
+        }
+        if let Some(m) = messages
+            .iter()
+            .find(|m| !LOG_CATEGORIES.contains(&m.category.as_str()))
+        {
+            return Err(self.fail(format!("{name} logged in unknown category {}", m.category)));
         }
         Ok(())
     }

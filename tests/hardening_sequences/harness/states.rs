@@ -187,15 +187,14 @@ impl Harness<'_> {
         Ok(s)
     }
 
-    pub(crate) unsafe fn deserialize(
+    /// The bytes for fmi2DeSerializeFMUstate: saved ones (with the shadow
+    /// they were saved in), saved ones corrupted, NULL, random or empty;
+    /// with what they are and whether they were corrupted.
+    fn serialized_bytes(
         &mut self,
-        c: fmi2Component,
-        slot: usize,
         plausible: bool,
         rng: &mut Rng,
-        effect: &mut Effect,
-    ) -> fmi2Status {
-        let f = self.f;
+    ) -> (Option<Vec<u8>>, String, bool, Option<Shadow>) {
         let pick = if plausible { 0 } else { rng.below(10) };
         let mut shadow = None;
         let mut mutated = false;
@@ -210,31 +209,7 @@ impl Harness<'_> {
                 let mut b = self.bytes[k].bytes.clone();
                 mutated = true;
                 self.bad("corrupted serialized state");
-                let how = match rng.below(5) {
-                    0 => {
-                        let i = rng.index(b.len() * 8);
-                        b[i / 8] ^= 1 << (i % 8);
-                        format!("bit {i} flipped")
-                    }
-                    1 => {
-                        let n = rng.index(b.len());
-                        b.truncate(n);
-                        format!("truncated to {n}")
-                    }
-                    2 => {
-                        b.extend((0..1 + rng.index(64)).map(|_| rng.next() as u8));
-                        "garbage appended".into()
-                    }
-                    3 => {
-                        b[8] = b[8].wrapping_add(1 + rng.index(255) as u8);
-                        "version changed".into()
-                    }
-                    _ => {
-                        let i = rng.index(b.len());
-                        b[i] ^= 1 + rng.below(255) as u8; // never the same byte
-                        format!("byte {i} replaced")
-                    }
-                };
+                let how = corrupt(&mut b, rng);
                 (Some(b), how)
             }
             7 => {
@@ -255,6 +230,19 @@ impl Harness<'_> {
                 (Some(Vec::new()), "empty".into())
             }
         };
+        (bytes, how, mutated, shadow)
+    }
+
+    pub(crate) unsafe fn deserialize(
+        &mut self,
+        c: fmi2Component,
+        slot: usize,
+        plausible: bool,
+        rng: &mut Rng,
+        effect: &mut Effect,
+    ) -> fmi2Status {
+        let f = self.f;
+        let (bytes, how, mutated, shadow) = self.serialized_bytes(plausible, rng);
         let (mut cell, kind, reuse) = self.state_cell(rng, c, slot, plausible);
         self.note(format!("fmi2DeSerializeFMUstate({how}, into {kind})"));
         let (bp, n): (*const fmi2Byte, usize) = match &bytes {
@@ -301,5 +289,34 @@ impl Harness<'_> {
             }
         }
         s
+    }
+}
+
+/// Corrupts saved bytes in one of five ways; says how.
+fn corrupt(b: &mut Vec<u8>, rng: &mut Rng) -> String {
+    match rng.below(5) {
+        0 => {
+            let i = rng.index(b.len() * 8);
+            b[i / 8] ^= 1 << (i % 8);
+            format!("bit {i} flipped")
+        }
+        1 => {
+            let n = rng.index(b.len());
+            b.truncate(n);
+            format!("truncated to {n}")
+        }
+        2 => {
+            b.extend((0..1 + rng.index(64)).map(|_| rng.next() as u8));
+            "garbage appended".into()
+        }
+        3 => {
+            b[8] = b[8].wrapping_add(1 + rng.index(255) as u8);
+            "version changed".into()
+        }
+        _ => {
+            let i = rng.index(b.len());
+            b[i] ^= 1 + rng.below(255) as u8; // never the same byte
+            format!("byte {i} replaced")
+        }
     }
 }

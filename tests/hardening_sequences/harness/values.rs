@@ -100,22 +100,20 @@ impl Harness<'_> {
         s
     }
 
-    pub(crate) unsafe fn set_values(
+    /// The value references of a set: for a plausible fmi2SetReal mostly
+    /// the inputs (a parameter now and then), else any (tagged as bad
+    /// where they are).
+    #[allow(clippy::too_many_arguments)]
+    fn set_vrs(
         &mut self,
         func: Func,
-        c: fmi2Component,
+        ty: &str,
+        n: usize,
+        count: Count,
         shadow: Shadow,
         plausible: bool,
         rng: &mut Rng,
-        effect: &mut Effect,
-    ) -> fmi2Status {
-        let ty = match func {
-            Func::SetReal => "Real",
-            Func::SetInteger => "Integer",
-            Func::SetBoolean => "Boolean",
-            _ => "String",
-        };
-        let (n, count) = self.lengths(rng, plausible);
+    ) -> Vec<u32> {
         let settable: Vec<u32> = VARIABLES
             .iter()
             .filter(|v| {
@@ -157,6 +155,26 @@ impl Harness<'_> {
                 }
             }
         }
+        vrs
+    }
+
+    pub(crate) unsafe fn set_values(
+        &mut self,
+        func: Func,
+        c: fmi2Component,
+        shadow: Shadow,
+        plausible: bool,
+        rng: &mut Rng,
+        effect: &mut Effect,
+    ) -> fmi2Status {
+        let ty = match func {
+            Func::SetReal => "Real",
+            Func::SetInteger => "Integer",
+            Func::SetBoolean => "Boolean",
+            _ => "String",
+        };
+        let (n, count) = self.lengths(rng, plausible);
+        let vrs = self.set_vrs(func, ty, n, count, shadow, plausible, rng);
         let f = self.f;
         let s = match func {
             Func::SetReal => {
