@@ -23,7 +23,7 @@ fn the_fuzzers_draw_the_studies_stream() {
             0x06C4_5D18_8009_454F
         ]
     );
-    // The seeds of tests/hardening_sequences.rs and hardening_state.rs.
+    // The seeds of tests/hardening_sequences/ and hardening_state.rs.
     assert_eq!(
         first(0x5eed),
         [
