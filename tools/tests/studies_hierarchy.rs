@@ -5,6 +5,7 @@ use sma_actuator::physics::Parameters;
 use sma_actuator::protocol::Protocol;
 use sma_actuator_tools::studies::hierarchy::run_study;
 use sma_actuator_tools::studies::hierarchy_command::check_constraints;
+use sma_actuator_tools::studies::hierarchy_fit_command::FitArgs;
 use sma_actuator_tools::studies::{evaluate, run_hierarchy_command, HierarchyArgs, HierarchyStudy};
 
 const RTOL: f64 = 1e-8;
@@ -98,6 +99,7 @@ fn upper_levels_are_settable_per_level() {
         relative_tolerance: RTOL,
         csv: "unused.csv".into(),
         plot: "unused.png".into(),
+        fit: FitArgs::default(),
     };
     let p = args.study().unwrap().parameters(3);
     assert_eq!(p.wire_count(), 6.0 * 3.0 * 2.0);
@@ -125,6 +127,7 @@ fn the_command_writes_the_table_and_the_plot() {
         relative_tolerance: 1e-6,
         csv: dir.join("h.csv"),
         plot: dir.join("h.png"),
+        fit: FitArgs::default(),
     };
     run_hierarchy_command(&args).unwrap();
     let csv = std::fs::read_to_string(dir.join("h.csv")).unwrap();

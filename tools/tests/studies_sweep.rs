@@ -77,6 +77,7 @@ fn the_command_writes_every_sample_and_the_figures() {
         relative_tolerance: 1e-6,
         output_step: 0.1,
         threads: 2,
+        hold_preload: false,
         out_dir: dir.clone(),
     };
     run_sweep_command(&args).unwrap();

@@ -4,6 +4,7 @@
 
 use super::files::{number, write_csv};
 use super::hierarchy::{run_study, HierarchyRow, HierarchyStudy, PAPER_N1, PAPER_N5};
+use super::hierarchy_fit_command::{run_fit_command, FitArgs};
 use super::plots::{levels_plot, LevelCurve};
 use plotters::chart::SeriesLabelPosition;
 use sma_actuator::physics::params::MAX_LEVELS;
@@ -59,6 +60,9 @@ pub struct HierarchyArgs {
     /// Where to write the force and stroke plot.
     #[arg(long, default_value = "out/hierarchy.png", value_name = "PATH")]
     pub plot: PathBuf,
+    /// `--fit-paper` and its options: search the branch table instead.
+    #[command(flatten)]
+    pub fit: FitArgs,
 }
 
 impl HierarchyArgs {
@@ -103,6 +107,9 @@ pub fn run_hierarchy_command(args: &HierarchyArgs) -> Result<(), String> {
     let study = args.study()?;
     let protocol = args.protocol();
     protocol.validate()?;
+    if args.fit.fit_paper {
+        return run_fit_command(&study, &args.fit, &protocol, args.relative_tolerance);
+    }
     let rows = run_study(&study, &protocol, args.max_levels, args.relative_tolerance);
     check_constraints(&rows)?;
     print_table(&rows, &protocol);

@@ -3,7 +3,7 @@
 //!
 //! The numerical parts (`hierarchy`, `sweep`, `correlation`, `sampling`,
 //! `evaluate`, `maps`) know nothing of files or terminals; `plots` draws
-//! PNGs, and `hierarchy_command` / `sweep_command` are the `sma-actuator
+//! PNGs, and `hierarchy_command` (with `hierarchy_fit_command`) / `sweep_command` are the `sma-actuator
 //! hierarchy` and `sma-actuator sweep` subcommands (options, printing, CSV,
 //! PNG), kept here so that the binary only dispatches to them.
 
@@ -11,6 +11,8 @@ pub mod correlation;
 pub mod evaluate;
 pub mod hierarchy;
 pub mod hierarchy_command;
+pub mod hierarchy_fit;
+pub mod hierarchy_fit_command;
 pub mod maps;
 pub mod plots;
 pub mod sampling;

@@ -121,6 +121,9 @@ pub struct SweepConfig {
     pub rtol: f64,
     /// The protocol's output step (s): the grid the peaks are sampled on.
     pub output_step: f64,
+    /// Hold the spring preload K_x x0 at Table 1's (584 N/m × 85 mm) instead
+    /// of x0, so that a stiffer spring does not also raise the pre-stress.
+    pub hold_preload: bool,
 }
 
 impl Default for SweepConfig {
@@ -138,6 +141,7 @@ impl Default for SweepConfig {
             design: Design::Lhs,
             rtol: 1e-6,
             output_step: 0.1,
+            hold_preload: false,
         }
     }
 }
@@ -169,6 +173,13 @@ pub fn setup(values: &[f64; FACTOR_COUNT], output_step: f64) -> (Parameters, Pro
     (params, protocol)
 }
 
+/// x0 = K_x,T1 x0,T1 / K_x: the spring preload of Table 1 at this K_x.
+pub fn hold_preload(params: &mut Parameters) {
+    let t1 = Parameters::table1();
+    params.spring_predisplacement =
+        t1.spring_stiffness * t1.spring_predisplacement / params.spring_stiffness;
+}
+
 /// The factor values of every sample, a pure function of the config.
 pub fn design_points(config: &SweepConfig) -> Vec<[f64; FACTOR_COUNT]> {
     unit_points::<FACTOR_COUNT>(config.design, config.samples, config.seed)
@@ -185,7 +196,10 @@ pub fn run_sweep(config: &SweepConfig, on_done: impl Fn() + Sync) -> Vec<SweepSa
     design_points(config)
         .into_par_iter()
         .map(|values| {
-            let (params, protocol) = setup(&values, config.output_step);
+            let (mut params, protocol) = setup(&values, config.output_step);
+            if config.hold_preload {
+                hold_preload(&mut params);
+            }
             let evaluation = evaluate(&params, &protocol, config.rtol);
             on_done();
             SweepSample { values, evaluation }

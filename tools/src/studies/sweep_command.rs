@@ -46,6 +46,9 @@ pub struct SweepArgs {
     /// Worker threads (0: one per core). The results do not depend on it.
     #[arg(long, default_value_t = 0, value_name = "N")]
     pub threads: usize,
+    /// Hold the spring preload K_x x0 (49.64 N) instead of x0 (85 mm) as K_x varies.
+    #[arg(long)]
+    pub hold_preload: bool,
     /// Folder for sweep.csv, sweep_tornado.png and sweep_map_*.png.
     #[arg(long, default_value = "out", value_name = "DIR")]
     pub out_dir: PathBuf,
@@ -66,6 +69,7 @@ impl SweepArgs {
             design: self.design,
             rtol: self.relative_tolerance,
             output_step: self.output_step,
+            hold_preload: self.hold_preload,
         })
     }
 }
@@ -121,7 +125,12 @@ fn print_header(config: &SweepConfig, samples: &[SweepSample], wall: f64) {
         wall,
         rayon::current_num_threads(),
     );
-    println!("ranges (all else Table 1, x0 = 85 mm):");
+    let x0 = if config.hold_preload {
+        "K_x x0 = 49.64 N held"
+    } else {
+        "x0 = 85 mm"
+    };
+    println!("ranges (all else Table 1, {x0}):");
     for f in &FACTORS {
         // Rounded to 1e-9: 60° comes back from radians as 59.99999999999999.
         let show = |v: f64| (f.show(v) * 1e9).round() / 1e9;

@@ -1,0 +1,144 @@
+//! `hierarchy --fit-paper`: the search over branch tables is deterministic,
+//! stays within its bounds, and its ranking follows the stated distance.
+
+use sma_actuator::protocol::Protocol;
+use sma_actuator_tools::studies::hierarchy_fit::{
+    candidate, candidates, distance, fit, force_ratio_uncertainty, stroke_ratio_uncertainty,
+    tables, FitSpace, PAPER_FORCE_RATIO, PAPER_STROKE_RATIO,
+};
+use sma_actuator_tools::studies::hierarchy_fit_command::FitArgs;
+use sma_actuator_tools::studies::{evaluate, HierarchyStudy};
+
+const RTOL: f64 = 1e-6;
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+fn protocol() -> Protocol {
+    Protocol {
+        output_step: 0.1,
+        ..Protocol::default()
+    }
+}
+
+fn small_space() -> FitSpace {
+    FitSpace {
+        branches: (2, 3),
+        angles: vec![30.0 * DEG, 40.0 * DEG],
+        min_wire_length: 1e-3,
+    }
+}
+
+#[test]
+fn the_tables_are_every_non_increasing_one_once() {
+    let t = tables(2, 6);
+    // Multisets of 4 from 5 values: C(8, 4).
+    assert_eq!(t.len(), 70);
+    assert!(t.iter().all(|t| t.windows(2).all(|w| w[0] >= w[1])));
+    let mut sorted = t.clone();
+    sorted.dedup();
+    assert_eq!(sorted.len(), t.len());
+    assert_eq!(t[0], [6, 6, 6, 6]);
+    assert_eq!(t[69], [2, 2, 2, 2]);
+}
+
+#[test]
+fn the_distance_weighs_each_ratio_by_its_printed_precision() {
+    assert_eq!(distance(PAPER_FORCE_RATIO, PAPER_STROKE_RATIO), 0.0);
+    let (uf, ux) = (force_ratio_uncertainty(), stroke_ratio_uncertainty());
+    // 2.58 kN / 150 N and 2 µm / 277 µm, half a unit of the last digit.
+    assert!((uf - 0.00386).abs() < 1e-5, "{uf}");
+    assert!((ux - 0.25).abs() < 1e-4, "{ux}");
+    // One uncertainty off in either ratio is a distance of 1.
+    let force_off = distance(PAPER_FORCE_RATIO * uf.exp(), PAPER_STROKE_RATIO);
+    let stroke_off = distance(PAPER_FORCE_RATIO, PAPER_STROKE_RATIO / ux.exp());
+    assert!((force_off - 1.0).abs() < 1e-12 && (stroke_off - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn a_permuted_table_gives_the_same_figures() {
+    let study = HierarchyStudy::default();
+    let n1 = evaluate(&study.parameters(1), &protocol(), RTOL);
+    let a = 40.0 * DEG;
+    let c = |t: [u32; 4]| candidate(&study, t.map(|n| (n, a)), &n1, &protocol(), RTOL);
+    let (x, y) = (c([3, 2, 2, 2]), c([2, 2, 3, 2]));
+    let close = |p: f64, q: f64| (p - q).abs() <= 1e-6 * q.abs();
+    assert!(close(x.n5.peaks.force, y.n5.peaks.force));
+    assert!(close(x.n5.peaks.stroke, y.n5.peaks.stroke));
+}
+
+#[test]
+fn the_search_is_deterministic_and_ranked_by_the_stated_distance() {
+    let study = HierarchyStudy::default();
+    let space = small_space();
+    let (n1, ranked) = fit(&study, &space, &protocol(), RTOL);
+    let (_, again) = fit(&study, &space, &protocol(), RTOL);
+    assert_eq!(ranked, again, "the same ranking, bit for bit");
+    // Every candidate within the bounds ran, and none is listed twice.
+    assert_eq!(ranked.len(), candidates(&study, &space).len());
+    assert_eq!(ranked.len(), 2 * tables(2, 3).len());
+    for pair in ranked.windows(2) {
+        assert!(pair[0].distance <= pair[1].distance);
+    }
+    for c in &ranked {
+        assert_eq!(c.distance, distance(c.force_ratio, c.stroke_ratio));
+        assert_eq!(c.force_ratio, c.n5.peaks.force / n1.peaks.force);
+        assert_eq!(c.stroke_ratio, c.n5.peaks.stroke / n1.peaks.stroke);
+    }
+    // Ranking the same candidates again, from the reverse order, gives
+    // the same sequence of distances: the order is the distance's alone.
+    let mut reranked: Vec<_> = ranked.iter().rev().cloned().collect();
+    reranked.sort_by(|a, b| a.distance.total_cmp(&b.distance));
+    let d = |v: &[sma_actuator_tools::studies::hierarchy_fit::Candidate]| {
+        v.iter().map(|c| c.distance).collect::<Vec<_>>()
+    };
+    assert_eq!(d(&reranked), d(&ranked));
+}
+
+#[test]
+fn the_shortest_wire_bounds_the_tables() {
+    let study = HierarchyStudy::default();
+    let loose = FitSpace {
+        branches: (2, 6),
+        angles: vec![40.0 * DEG],
+        min_wire_length: 0.0,
+    };
+    let bounded = FitSpace {
+        min_wire_length: 2e-3,
+        ..loose.clone()
+    };
+    let all = candidates(&study, &loose);
+    let kept = candidates(&study, &bounded);
+    assert_eq!(all.len(), 70);
+    assert!(!kept.is_empty() && kept.len() < all.len());
+    for upper in &all {
+        let p = sma_actuator_tools::studies::hierarchy_fit::with_upper(&study, *upper)
+            .parameters(5);
+        assert_eq!(kept.contains(upper), p.wire_length >= 2e-3);
+    }
+}
+
+#[test]
+fn bad_fit_options_are_named() {
+    let bad = |f: FitArgs| f.space().unwrap_err();
+    let d = FitArgs::default();
+    assert!(bad(FitArgs {
+        fit_branches: vec![3],
+        ..d.clone()
+    })
+    .contains("--fit-branches"));
+    assert!(bad(FitArgs {
+        fit_branches: vec![4, 2],
+        ..d.clone()
+    })
+    .contains("--fit-branches"));
+    assert!(bad(FitArgs {
+        fit_angles_deg: vec![90.0],
+        ..d.clone()
+    })
+    .contains("--fit-angles-deg"));
+    assert!(bad(FitArgs {
+        fit_min_wire_mm: f64::NAN,
+        ..d.clone()
+    })
+    .contains("--fit-min-wire-mm"));
+    assert_eq!(d.space().unwrap(), FitSpace::default());
+}
