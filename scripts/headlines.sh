@@ -27,6 +27,18 @@ for mode in x0 preload; do
     "$bin" sweep "${flag[@]}" --out-dir "$out/sweep-$mode" | grep -E '^(outcomes|K_x |factor)'
 done
 
+echo "one factor at Table 1: cycle-2 peak force [N] at K_x = 400 / 584 / 800 N/m"
+for mode in x0 preload; do
+    line="  $mode held:"
+    for k in 400 584 800; do
+        p=(--param spring_stiffness=$k)
+        [ "$mode" = preload ] && p+=(--param "spring_predisplacement=$(awk -v k=$k 'BEGIN { printf "%.12g", 584 * 0.085 / k }')")
+        f="$("$bin" simulate "${p[@]}" --csv "$out/kx.csv" --plot "$out/kx.png" | grep -F '| peak force [N] | 2 |' | cut -d'|' -f4 | tr -d ' ')"
+        line="$line $f"
+    done
+    echo "$line"
+done
+
 echo
 echo "== 3. cycle 2 under paper-measured-resistance, one reading at a time =="
 # One row: the reading's name, then simulate's options.

@@ -53,7 +53,11 @@ fn the_cycle_2_gap_lies_within_the_rounding_of_the_papers_temperatures() {
     assert!(rounds_to(t(&c[0]), 89.0, 1.0), "{}", t(&c[0]));
     assert!(rounds_to(t(&c[1]), 94.0, 1.0), "{}", t(&c[1]));
     // Stress and ξ_min then print as the paper's; the stroke is within 1.5 %.
-    assert!(rounds_to(c[1].peak_stress / 1e6, 106.0, 1.0), "{}", c[1].peak_stress);
+    assert!(
+        rounds_to(c[1].peak_stress / 1e6, 106.0, 1.0),
+        "{}",
+        c[1].peak_stress
+    );
     assert!(rounds_to(c[1].min_martensite_fraction, 0.91, 0.01));
     let stroke = c[1].peak_stroke * 1e6;
     assert!((stroke - 270.0).abs() < 0.015 * 270.0, "{stroke}");

@@ -110,8 +110,8 @@ fn the_shortest_wire_bounds_the_tables() {
     assert_eq!(all.len(), 70);
     assert!(!kept.is_empty() && kept.len() < all.len());
     for upper in &all {
-        let p = sma_actuator_tools::studies::hierarchy_fit::with_upper(&study, *upper)
-            .parameters(5);
+        let p =
+            sma_actuator_tools::studies::hierarchy_fit::with_upper(&study, *upper).parameters(5);
         assert_eq!(kept.contains(upper), p.wire_length >= 2e-3);
     }
 }
