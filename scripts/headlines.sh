@@ -60,7 +60,7 @@ echo "| reading | F2 [N] | T2 [°C] | σ2 [MPa] | Δx2 [µm] | ξ_min,2 | F at 3
 echo "|---|---:|---:|---:|---:|---:|---:|"
 echo "| paper (simulation) | 150 | 94 | 106 | 270 | 0.91 | — |"
 row "as landed (h_T = 70)"
-for h in 40 55 69.35 69.5 70.5 85 100; do
+for h in 40 55 69.3 69.5 70.5 85 100; do
     row "h_T = $h W/m²K" --param convection_coefficient=$h
 done
 row "latent heat in (ΔH = 24 kJ/kg)" --param latent_heat=24000

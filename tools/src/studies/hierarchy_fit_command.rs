@@ -183,7 +183,7 @@ fn print_header(space: &FitSpace, preset: &str, n1: &Evaluation, count: usize) {
         stroke_ratio_uncertainty() * 100.0,
     );
     println!(
-        "ranked under {preset} (N = 1: {:.1} N, {:.1} um); {count} tables within the bounds ran ok",
+        "ranked under {preset} (N = 1: {:.1} N, {:.1} um); {count} candidates (table x angle) within the bounds ran ok",
         n1.peaks.force,
         n1.peaks.stroke * 1e6,
     );
