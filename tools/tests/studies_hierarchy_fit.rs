@@ -142,3 +142,43 @@ fn bad_fit_options_are_named() {
     .contains("--fit-min-wire-mm"));
     assert_eq!(d.space().unwrap(), FitSpace::default());
 }
+
+#[test]
+fn the_fit_command_writes_every_ranked_table() {
+    use sma_actuator_tools::studies::{run_hierarchy_command, HierarchyArgs};
+    let dir = std::env::temp_dir().join(format!("studies-fit-{}", std::process::id()));
+    let args = HierarchyArgs {
+        max_levels: 5,
+        total_wire_length: 1.0,
+        level1_branches: 12,
+        level1_angle_deg: 40.0,
+        upper_branches: vec![2],
+        upper_angle_deg: vec![40.0],
+        voltage: 7.0,
+        output_step: 0.1,
+        relative_tolerance: RTOL,
+        csv: dir.join("unused.csv"),
+        plot: dir.join("unused.png"),
+        fit: FitArgs {
+            fit_paper: true,
+            fit_branches: vec![2, 3],
+            fit_preset: "paper-measured-resistance".into(),
+            fit_csv: dir.join("fit.csv"),
+            ..FitArgs::default()
+        },
+    };
+    run_hierarchy_command(&args).unwrap();
+    let csv = std::fs::read_to_string(dir.join("fit.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), tables(2, 3).len());
+    assert!(rows.windows(2).all(|w| w[0][11] <= w[1][11]), "by distance");
+    assert!(
+        !dir.join("unused.csv").exists(),
+        "the fit runs instead of the table"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

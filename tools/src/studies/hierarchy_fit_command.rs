@@ -136,7 +136,13 @@ pub fn run_fit_command(
     if !n1.status.is_ok() {
         return Err(format!("the N = 1 actuator did not run: {}", n1.status));
     }
-    print_header(&space, &fit_args.fit_preset, &n1, ranked.len());
+    print_header(
+        &space,
+        study.total_wire_length,
+        &fit_args.fit_preset,
+        &n1,
+        ranked.len(),
+    );
     let (other, other_study) = other_set(&study, &fit_args.fit_preset)?;
     let other_n1 = evaluate(&other_study.parameters(1), protocol, rtol);
     println!(
@@ -167,10 +173,10 @@ pub fn run_fit_command(
     Ok(())
 }
 
-fn print_header(space: &FitSpace, preset: &str, n1: &Evaluation, count: usize) {
+fn print_header(space: &FitSpace, wire: f64, preset: &str, n1: &Evaluation, count: usize) {
     println!(
         "hierarchy fit: upper n_k in {}..={} (non-increasing; only their product and the angles matter), \
-         upper angles {:?} deg, wires >= {} mm, 1 m of wire, same current and pre-stress",
+         upper angles {:?} deg, wires >= {} mm, {wire} m of wire, same current and pre-stress",
         space.branches.0,
         space.branches.1,
         space.angles.iter().map(|a| (a / DEG * 1e9).round() / 1e9).collect::<Vec<_>>(),
