@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# Cross-builds the FMU binary (the package only: `-p sma-actuator --lib`,
+# not the CLI or the importer) for each platform, strips it into the FMI
+# layout and checks it:
+#
+#   OUT/binaries/linux64/SmaBipennateActuator.so        x86_64, glibc >= 2.17
+#   OUT/binaries/win64/SmaBipennateActuator.dll         x86_64-pc-windows-gnu
+#   OUT/binaries/aarch64-linux/SmaBipennateActuator.so  aarch64, glibc >= 2.17
+#   OUT/binaries/darwin64/SmaBipennateActuator.dylib    universal x86_64+arm64,
+#   OUT/binaries/aarch64-darwin/SmaBipennateActuator.dylib  the same file
+#
+# darwin64 is x86_64 in FMI 2.0.5 §2.3 and aarch64-darwin Apple Silicon;
+# fmpy looks in darwin64 on both, so the universal dylib goes in both.
+#
+# Usage: scripts/cross/build-fmu-binaries.sh [PLATFORM...]
+#   PLATFORM: linux64 win64 aarch64-linux darwin (default: all four)
+# Environment: CARGO_TARGET_DIR (default: target), FMU_BINARIES_OUT (default:
+#   $CARGO_TARGET_DIR/fmu-binaries), MANIFEST_PATH (default: the repository's
+#   Cargo.toml), CROSS_VENV (default: .venv-cross, see install-toolchains.sh).
+# Prints wall and CPU time per build and the sizes; exits 1 if a build or a
+# check fails, 2 on a usage error or a missing tool.
+set -euo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+manifest=${MANIFEST_PATH:-$root/Cargo.toml}
+target_dir=${CARGO_TARGET_DIR:-$(dirname "$manifest")/target}
+out=${FMU_BINARIES_OUT:-$target_dir/fmu-binaries}
+venv=${CROSS_VENV:-$root/.venv-cross}
+model=SmaBipennateActuator
+export CARGO_TARGET_DIR=$target_dir PATH="$venv/bin:$PATH"
+
+platforms=("$@")
+[ ${#platforms[@]} -gt 0 ] || platforms=(linux64 win64 aarch64-linux darwin)
+
+need() {
+    command -v "$1" >/dev/null || {
+        echo "build-fmu-binaries: \`$1\` not found: run scripts/cross/install-toolchains.sh" >&2
+        exit 2
+    }
+}
+need cargo-zigbuild
+need llvm-strip
+
+# Runs cargo with wall and CPU time printed after it.
+timed() {
+    local label=$1
+    shift
+    echo "build-fmu-binaries: $label: $*"
+    /usr/bin/time -f "build-fmu-binaries: $label: wall %e s, CPU %U s user + %S s sys" \
+        nice "$@" -p sma-actuator --release --lib --manifest-path "$manifest"
+}
+
+# Strips a copy of the built binary into binaries/PLATFORM/ and prints sizes.
+install_stripped() {
+    local built=$1 platform=$2 ext=$3 flags=$4 dest
+    dest="$out/binaries/$platform/$model.$ext"
+    mkdir -p "$(dirname "$dest")"
+    # shellcheck disable=SC2086 # flags are words
+    llvm-strip $flags -o "$dest" "$built"
+    echo "build-fmu-binaries: $platform: $(stat -c %s "$built") bytes unstripped," \
+        "$(stat -c %s "$dest") bytes stripped: $dest"
+}
+
+build_linux64() {
+    timed linux64 cargo zigbuild --target x86_64-unknown-linux-gnu.2.17
+    install_stripped "$target_dir/x86_64-unknown-linux-gnu/release/libsma_actuator.so" linux64 so --strip-all
+    bash "$here/check-linux.sh" "$out/binaries/linux64/$model.so" 2.17
+}
+
+# MinGW-w64's gcc links (Debian's gcc-mingw-w64-x86-64); +crt-static links
+# libgcc and winpthread into the DLL, so no libgcc_s_seh-1.dll or
+# libwinpthread-1.dll has to sit beside it.
+build_win64() {
+    need x86_64-w64-mingw32-gcc
+    CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc \
+        CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS="-C target-feature=+crt-static" \
+        timed win64 cargo build --target x86_64-pc-windows-gnu
+    install_stripped "$target_dir/x86_64-pc-windows-gnu/release/sma_actuator.dll" win64 dll --strip-all
+    bash "$here/check-win64.sh" "$out/binaries/win64/$model.dll"
+}
+
+build_aarch64_linux() {
+    timed aarch64-linux cargo zigbuild --target aarch64-unknown-linux-gnu.2.17
+    install_stripped "$target_dir/aarch64-unknown-linux-gnu/release/libsma_actuator.so" aarch64-linux so --strip-all
+    bash "$here/check-linux.sh" "$out/binaries/aarch64-linux/$model.so" 2.17
+}
+
+# Mach-O: only local symbols go (-x); the exported ones are the interface.
+build_darwin() {
+    timed darwin cargo zigbuild --target universal2-apple-darwin
+    install_stripped "$target_dir/universal2-apple-darwin/release/libsma_actuator.dylib" darwin64 dylib --discard-all
+    mkdir -p "$out/binaries/aarch64-darwin"
+    cp "$out/binaries/darwin64/$model.dylib" "$out/binaries/aarch64-darwin/$model.dylib"
+    bash "$here/check-darwin.sh" "$out/binaries/darwin64/$model.dylib"
+}
+
+for p in "${platforms[@]}"; do
+    case $p in
+        linux64) build_linux64 ;;
+        win64) build_win64 ;;
+        aarch64-linux) build_aarch64_linux ;;
+        darwin) build_darwin ;;
+        *)
+            echo "build-fmu-binaries: unknown platform \`$p\` (linux64, win64, aarch64-linux, darwin)" >&2
+            exit 2
+            ;;
+    esac
+done
+echo "build-fmu-binaries: done: ${platforms[*]} in $out/binaries"
