@@ -6,8 +6,8 @@
 #   OUT/binaries/linux64/SmaBipennateActuator.so        x86_64, glibc >= 2.17
 #   OUT/binaries/win64/SmaBipennateActuator.dll         x86_64-pc-windows-gnu
 #   OUT/binaries/aarch64-linux/SmaBipennateActuator.so  aarch64, glibc >= 2.17
-#   OUT/binaries/darwin64/SmaBipennateActuator.dylib    universal x86_64+arm64,
-#   OUT/binaries/aarch64-darwin/SmaBipennateActuator.dylib  the same file
+#   OUT/binaries/darwin64/SmaBipennateActuator.dylib    universal x86_64+arm64
+#   OUT/binaries/aarch64-darwin/SmaBipennateActuator.dylib  (the same file)
 #
 # darwin64 is x86_64 in FMI 2.0.5 §2.3 and aarch64-darwin Apple Silicon;
 # fmpy looks in darwin64 on both, so the universal dylib goes in both.
@@ -86,10 +86,30 @@ build_aarch64_linux() {
     bash "$here/check-linux.sh" "$out/binaries/aarch64-linux/$model.so" 2.17
 }
 
-# Mach-O: only local symbols go (-x); the exported ones are the interface.
+# Mac: each architecture linked by rust-lld (ld64 flavour) against a stub
+# libSystem made from zig's (macos-sdk-stub.py), not by cargo-zigbuild:
+# zig's Mach-O linker ignores rustc's -exported_symbols_list and the dylib
+# would export every Rust symbol (~2100). llvm-lipo joins the two. Mach-O
+# strip: only local symbols go (-x); the exported ones are the interface.
 build_darwin() {
-    timed darwin cargo zigbuild --target universal2-apple-darwin
-    install_stripped "$target_dir/universal2-apple-darwin/release/libsma_actuator.dylib" darwin64 dylib --discard-all
+    local sdk=$target_dir/macos-sdk-stub lld zig_lib lipo triple var slices=()
+    lld="$(rustc --print sysroot)/lib/rustlib/$(rustc -vV | awk '/^host:/ {print $2}')/bin/rust-lld"
+    [ -x "$lld" ] || { echo "build-fmu-binaries: rust-lld not found at $lld" >&2; exit 2; }
+    lipo=$(command -v llvm-lipo || command -v llvm-lipo-14 || true)
+    [ -n "$lipo" ] || { echo "build-fmu-binaries: llvm-lipo not found: apt-get install llvm" >&2; exit 2; }
+    zig_lib=$("$venv/bin/python" -c 'import ziglang, os; print(os.path.join(os.path.dirname(ziglang.__file__), "lib"))')
+    python3 "$here/macos-sdk-stub.py" "$zig_lib" "$sdk"
+    for triple in x86_64-apple-darwin aarch64-apple-darwin; do
+        var=$(echo "$triple" | tr 'a-z-' 'A-Z_')
+        env SDKROOT="$sdk" "CARGO_TARGET_${var}_LINKER=$lld" \
+            "CARGO_TARGET_${var}_RUSTFLAGS=-C linker-flavor=ld64.lld" \
+            /usr/bin/time -f "build-fmu-binaries: darwin $triple: wall %e s, CPU %U s user + %S s sys" \
+            nice cargo build --target "$triple" -p sma-actuator --release --lib --manifest-path "$manifest"
+        slices+=("$target_dir/$triple/release/libsma_actuator.dylib")
+    done
+    mkdir -p "$target_dir/universal-apple-darwin"
+    "$lipo" -create "${slices[@]}" -output "$target_dir/universal-apple-darwin/libsma_actuator.dylib"
+    install_stripped "$target_dir/universal-apple-darwin/libsma_actuator.dylib" darwin64 dylib --discard-all
     mkdir -p "$out/binaries/aarch64-darwin"
     cp "$out/binaries/darwin64/$model.dylib" "$out/binaries/aarch64-darwin/$model.dylib"
     bash "$here/check-darwin.sh" "$out/binaries/darwin64/$model.dylib"

@@ -49,13 +49,16 @@ else
 fi
 
 for arch in x86_64 arm64; do
-    llvm-objdump --macho --exports-trie --arch="$arch" "$dylib" \
-        | awk '/^Exports trie:/ {next} NF {print $NF}' | same_as_expected "$arch export trie"
-    llvm-nm --arch="$arch" -g --defined-only -j "$dylib" | same_as_expected "$arch external symbols"
-    libs=$(llvm-objdump --macho --dylibs-used --arch="$arch" "$dylib" | awk 'NR > 1 {print $1}')
+    # Process substitution, not a pipe: same_as_expected counts failures.
+    same_as_expected "$arch export trie" \
+        < <(llvm-objdump --macho --exports-trie --arch="$arch" "$dylib" | awk '/^0x/ {print $2}')
+    same_as_expected "$arch external symbols" < <(llvm-nm --arch="$arch" -g --defined-only -j "$dylib")
+    # --dylibs-used lists the dylib's own install name (LC_ID_DYLIB) too.
+    id=$(llvm-objdump --macho --dylib-id --arch="$arch" "$dylib" | awk 'NR > 1 {print $1}')
+    libs=$(llvm-objdump --macho --dylibs-used --arch="$arch" "$dylib" | awk 'NR > 1 {print $1}' | grep -vxF "$id" || true)
     bad=$(printf '%s\n' "$libs" | grep -vE '^(/usr/lib/|/System/Library/)' | grep . || true)
     if [ -z "$bad" ]; then
-        pass "$arch links only system dylibs: $(printf '%s\n' "$libs" | tr '\n' ' ')"
+        pass "$arch links only system dylibs: $(printf '%s\n' "$libs" | tr '\n' ' ')(install name: $id)"
     else
         fail "$arch links non-system dylibs: $(printf '%s\n' "$bad" | tr '\n' ' ')"
     fi
