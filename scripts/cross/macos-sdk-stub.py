@@ -8,7 +8,9 @@ OUT_DIR/usr/lib/libSystem.tbd is zig's text stub of libSystem
 its target lists rewritten for LLVM's TAPI reader: zig lists `arm64e`
 (which it also links arm64 against) and `arm64e.x1`, which lld rejects;
 here arm64e becomes arm64 and arm64e.x1 goes. libc.tbd and libm.tbd point at
-it, as in Apple's SDK. SDKROOT=OUT_DIR then lets `rust-lld -flavor darwin`
+it, as in Apple's SDK. libiconv.tbd is written here: the libc crate links
+-liconv on Apple targets (zig ships no stub of it); it names the three
+functions of /usr/lib/libiconv.2.dylib that crate declares. SDKROOT=OUT_DIR then lets `rust-lld -flavor darwin`
 link with Rust's own exported-symbols list, which zig's Mach-O linker
 ignores (the dylib would export every Rust symbol).
 """
@@ -29,6 +31,19 @@ def fix_targets(match):
     return "targets: [ " + ", ".join(out) + " ]"
 
 
+ICONV = """--- !tapi-tbd
+tbd-version:     4
+targets:         [ x86_64-macos, arm64-macos ]
+install-name:    '/usr/lib/libiconv.2.dylib'
+current-version: 7
+compatibility-version: 7
+exports:
+  - targets:         [ x86_64-macos, arm64-macos ]
+    symbols:         [ _iconv, _iconv_close, _iconv_open ]
+...
+"""
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit("usage: macos-sdk-stub.py ZIG_LIB_DIR OUT_DIR")
@@ -39,6 +54,8 @@ def main():
     os.makedirs(lib, exist_ok=True)
     with open(os.path.join(lib, "libSystem.tbd"), "w", encoding="utf-8") as f:
         f.write(text)
+    with open(os.path.join(lib, "libiconv.tbd"), "w", encoding="utf-8") as f:
+        f.write(ICONV)
     for alias in ("libc.tbd", "libm.tbd"):
         path = os.path.join(lib, alias)
         if os.path.lexists(path):
