@@ -89,10 +89,15 @@ build_aarch64_linux() {
 # Mac: each architecture linked by rust-lld (ld64 flavour) against a stub
 # libSystem made from zig's (macos-sdk-stub.py), not by cargo-zigbuild:
 # zig's Mach-O linker ignores rustc's -exported_symbols_list and the dylib
-# would export every Rust symbol (~2100). llvm-lipo joins the two. Mach-O
-# strip: only local symbols go (-x); the exported ones are the interface.
+# would export every Rust symbol (~2100). The linker also sets the install
+# name and strips (-x: local symbols, -S: debug info), because the arm64
+# slice must stay as lld signed it (ad hoc; Apple Silicon loads no unsigned
+# code), and llvm-strip / llvm-install-name-tool 14 drop that signature.
+# llvm-lipo joins the two slices without touching them.
 build_darwin() {
-    local sdk=$target_dir/macos-sdk-stub lld zig_lib lipo triple var slices=()
+    local sdk=$target_dir/macos-sdk-stub
+    local lld zig_lib lipo triple var slices=() link_args
+    link_args="-C link-arg=-install_name -C link-arg=@rpath/$model.dylib -C link-arg=-x -C link-arg=-S"
     lld="$(rustc --print sysroot)/lib/rustlib/$(rustc -vV | awk '/^host:/ {print $2}')/bin/rust-lld"
     [ -x "$lld" ] || { echo "build-fmu-binaries: rust-lld not found at $lld" >&2; exit 2; }
     lipo=$(command -v llvm-lipo || command -v llvm-lipo-14 || true)
@@ -102,16 +107,16 @@ build_darwin() {
     for triple in x86_64-apple-darwin aarch64-apple-darwin; do
         var=$(echo "$triple" | tr 'a-z-' 'A-Z_')
         env SDKROOT="$sdk" "CARGO_TARGET_${var}_LINKER=$lld" \
-            "CARGO_TARGET_${var}_RUSTFLAGS=-C linker-flavor=ld64.lld" \
+            "CARGO_TARGET_${var}_RUSTFLAGS=-C linker-flavor=ld64.lld $link_args" \
             /usr/bin/time -f "build-fmu-binaries: darwin $triple: wall %e s, CPU %U s user + %S s sys" \
             nice cargo build --target "$triple" -p sma-actuator --release --lib --manifest-path "$manifest"
         slices+=("$target_dir/$triple/release/libsma_actuator.dylib")
     done
-    mkdir -p "$target_dir/universal-apple-darwin"
-    "$lipo" -create "${slices[@]}" -output "$target_dir/universal-apple-darwin/libsma_actuator.dylib"
-    install_stripped "$target_dir/universal-apple-darwin/libsma_actuator.dylib" darwin64 dylib --discard-all
-    mkdir -p "$out/binaries/aarch64-darwin"
+    mkdir -p "$out/binaries/darwin64" "$out/binaries/aarch64-darwin"
+    "$lipo" -create "${slices[@]}" -output "$out/binaries/darwin64/$model.dylib"
     cp "$out/binaries/darwin64/$model.dylib" "$out/binaries/aarch64-darwin/$model.dylib"
+    echo "build-fmu-binaries: darwin64: $(stat -c %s "$out/binaries/darwin64/$model.dylib") bytes" \
+        "(stripped by the linker): $out/binaries/darwin64/$model.dylib"
     bash "$here/check-darwin.sh" "$out/binaries/darwin64/$model.dylib"
 }
 

@@ -5,12 +5,14 @@
 #      symbols are exactly the fmi2* functions of scripts/cross/fmi2-exports.txt
 #      (older zig made cargo-zigbuild drop the exported-symbols list, and the
 #      dylib exported every Rust symbol);
-#   3. for each: it links only system dylibs (/usr/lib/..., /System/...).
+#   3. for each: it links only system dylibs (/usr/lib/..., /System/...);
+#   4. the arm64 slice carries a code signature whose page hashes match
+#      (macho-signature.py): Apple Silicon loads no unsigned code.
 # It cannot be run here: built and checked, not run on a Mac.
 #
 # Usage: scripts/cross/check-darwin.sh DYLIB
 # Exit: 0 all pass, 1 a check failed, 2 usage error or missing tool.
-# Needs llvm-objdump and llvm-nm (Debian's llvm package).
+# Needs llvm-objdump and llvm-nm (Debian's llvm package) and python3.
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -63,6 +65,12 @@ for arch in x86_64 arm64; do
         fail "$arch links non-system dylibs: $(printf '%s\n' "$bad" | tr '\n' ' ')"
     fi
 done
+
+if report=$(python3 "$here/macho-signature.py" "$dylib"); then
+    pass "code signature: $(printf '%s\n' "$report" | tr '\n' ';' | sed 's/;$//; s/;/; /g')"
+else
+    fail "code signature: $(printf '%s\n' "$report" | tr '\n' ';' | sed 's/;$//; s/;/; /g')"
+fi
 
 if [ "$failures" -eq 0 ]; then
     echo "check-darwin: all checks passed (built and checked, not run on a Mac)"
