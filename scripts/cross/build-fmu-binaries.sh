@@ -90,10 +90,10 @@ build_aarch64_linux() {
 # libSystem made from zig's (macos-sdk-stub.py), not by cargo-zigbuild:
 # zig's Mach-O linker ignores rustc's -exported_symbols_list and the dylib
 # would export every Rust symbol (~2100). The linker also sets the install
-# name and strips (-x: local symbols, -S: debug info), because the arm64
-# slice must stay as lld signed it (ad hoc; Apple Silicon loads no unsigned
-# code), and llvm-strip / llvm-install-name-tool 14 drop that signature.
-# llvm-lipo joins the two slices without touching them.
+# name and strips (-x: local symbols, -S: debug info), so the arm64 slice
+# ships exactly as lld signed it (ad hoc; Apple Silicon loads no unsigned
+# code) with no later tool rewriting it; check-darwin.sh verifies the
+# signature. llvm-lipo joins the two slices without touching them.
 build_darwin() {
     local sdk=$target_dir/macos-sdk-stub
     local lld zig_lib lipo triple var slices=() link_args
