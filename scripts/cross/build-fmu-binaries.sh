@@ -68,9 +68,11 @@ build_linux64() {
     bash "$here/check-linux.sh" "$out/binaries/linux64/$model.so" 2.17
 }
 
-# MinGW-w64's gcc links (Debian's gcc-mingw-w64-x86-64); +crt-static links
-# libgcc and winpthread into the DLL, so no libgcc_s_seh-1.dll or
-# libwinpthread-1.dll has to sit beside it.
+# MinGW-w64's gcc links (Debian's gcc-mingw-w64-x86-64). +crt-static asks
+# for libgcc and winpthread inside the DLL (no libgcc_s_seh-1.dll or
+# libwinpthread-1.dll beside it). With Rust 1.95 the DLL imports the same
+# without it (std already links those statically); the flag keeps it so if
+# that changes, and check-win64.sh would catch it either way.
 build_win64() {
     need x86_64-w64-mingw32-gcc
     CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc \
