@@ -1,0 +1,415 @@
+//! One FMU instance: the state machine around the model part, the logger,
+//! and the operations behind the FMI functions (one method per function;
+//! the C glue in `ffi` checks pointers and calls them through [`Instance::run`]).
+//!
+//! Rules that hold for every call:
+//! - a call the state machine does not allow in the current state returns
+//!   fmi2Error with a log line naming the function and the state;
+//! - a call returning fmi2Error puts the instance in the Error state, as the
+//!   standard says ("the simulation cannot be continued"): from there
+//!   fmi2Reset, fmi2SetFMUstate (to a state saved earlier) or
+//!   fmi2FreeInstance; operations check all their arguments before changing
+//!   anything, so a rejected call has had no effect;
+//! - fmi2Discard from fmi2DoStep puts it in StepFailed; fmi2Fatal (a panic) in Fatal;
+//! - an operation that succeeded but saw something outside the model's
+//!   validity (see [`Instance::warn`]) returns fmi2Warning with a message in
+//!   logStatusWarning; its effect stands and the state does not change.
+
+mod cosim;
+
+use super::fmu_state;
+use super::logger::{Category, Logger};
+use super::machine::{mode_names, Call, Mode};
+use super::outcome::{Failure, Outcome};
+use super::registry::{try_lock, Registry};
+use super::simulation::Simulation;
+use super::types::*;
+use super::variables::{Var, GUID};
+use std::ffi::CStr;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The live instances: an `fmi2Component` is a handle of this registry
+/// (see [`super::registry`]), never an address the FMU dereferences.
+static INSTANCES: Registry<Instance> = Registry::new(0x5AC7);
+
+/// The next instance id (the owner of the FMU states an instance allocates).
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+/// An FMU instance (what an `fmi2Component` points to).
+pub struct Instance {
+    /// False once fmi2FreeInstance has run (a call that found the instance
+    /// before it was unregistered then does nothing).
+    live: bool,
+    /// Owner id of the FMU states this instance allocated.
+    id: u64,
+    logger: Logger,
+    resource_location: String,
+    sim: Simulation,
+    /// Warnings of the running call, turned into fmi2Warning by [`Instance::run`].
+    warnings: Vec<String>,
+}
+
+/// The arguments of fmi2Instantiate, pointers already checked.
+pub struct Request<'a> {
+    pub name: Option<&'a CStr>,
+    pub fmu_type: fmi2Type,
+    pub guid: Option<&'a CStr>,
+    pub resource_location: Option<&'a CStr>,
+    pub functions: Option<&'a fmi2CallbackFunctions>,
+    pub logging_on: bool,
+}
+
+impl Instance {
+    /// fmi2Instantiate: `None` (after logging why, where there is a logger)
+    /// for missing callbacks or logger, an empty name, a GUID that is not
+    /// ours, or Model Exchange.
+    pub fn instantiate(r: &Request) -> Option<Instance> {
+        let name = r
+            .name
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let logger = Logger::new(r.functions?, &name, r.logging_on)?;
+        if let Err(why) = check_request(r, &name) {
+            logger.log(
+                fmi2Error,
+                Category::StatusError,
+                &format!("fmi2Instantiate: {why}"),
+            );
+            return None;
+        }
+        let resource_location = r
+            .resource_location
+            .map(|s| s.to_string_lossy().into_owned());
+        let instance = Instance {
+            live: true,
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            logger,
+            resource_location: resource_location.unwrap_or_default(),
+            sim: Simulation::start(),
+            warnings: Vec::new(),
+        };
+        instance.event(&format!("fmi2Instantiate: instance `{name}` created"));
+        Some(instance)
+    }
+
+    /// Registers the instance: its handle is the importer's `fmi2Component`.
+    pub fn register(self) -> fmi2Component {
+        INSTANCES.insert(self, 0)
+    }
+
+    /// Runs `f` on the live instance behind the component `c`; `None` for
+    /// NULL, a foreign or freed component, or an instance a call is still
+    /// running on (re-entered from the logger, or another thread: the
+    /// standard forbids both). The one place a component is resolved.
+    pub fn with_live<R>(c: fmi2Component, f: impl FnOnce(&mut Instance) -> R) -> Option<R> {
+        let shared = INSTANCES.get(c)?;
+        let mut instance = try_lock(&shared)?;
+        instance.live.then(|| f(&mut instance))
+    }
+
+    /// fmi2FreeInstance: unregisters and frees a live instance (in any
+    /// state); anything else is left alone.
+    pub fn free(c: fmi2Component) {
+        let retired = Self::with_live(c, Instance::retire);
+        if retired.is_some() {
+            INSTANCES.remove(c);
+        }
+    }
+
+    /// Marks the instance dead before it is freed and frees the FMU states
+    /// it allocated that are still held (FMI 2.0: fmi2FreeInstance "frees
+    /// all the allocated memory ... allocated by the functions of the FMU
+    /// interface").
+    fn retire(&mut self) {
+        let freed = fmu_state::free_all(self.id);
+        if freed > 0 {
+            self.event(&format!(
+                "fmi2FreeInstance: freed {freed} FMU state(s) not freed by fmi2FreeFMUstate"
+            ));
+        }
+        self.event("fmi2FreeInstance: instance freed");
+        self.live = false;
+    }
+
+    /// The instance name given to fmi2Instantiate.
+    pub fn name(&self) -> &str {
+        self.logger.instance_name()
+    }
+
+    /// The resource location given to fmi2Instantiate (unused by the model).
+    pub fn resource_location(&self) -> &str {
+        &self.resource_location
+    }
+
+    /// The current state of the state machine.
+    pub fn mode(&self) -> Mode {
+        self.sim.mode
+    }
+
+    /// Runs `op` as `call`: checks the state, logs a failure and moves the
+    /// state machine as the failure requires. Returns the call's status.
+    pub fn run<F>(&mut self, call: Call, op: F) -> fmi2Status
+    where
+        F: FnOnce(&mut Instance) -> Outcome,
+    {
+        let mode = self.sim.mode;
+        self.warnings.clear();
+        let result = if call.allowed_in(mode) {
+            op(self)
+        } else {
+            Err(Failure::error(format!(
+                "not allowed in state {mode:?} (allowed in: {})",
+                mode_names(call.allowed())
+            )))
+        };
+        let warnings = std::mem::take(&mut self.warnings);
+        match result {
+            Ok(()) if warnings.is_empty() => fmi2OK,
+            Ok(()) => {
+                let message = format!("{}: {}", call.name(), warnings.join("; "));
+                self.logger
+                    .log(fmi2Warning, Category::StatusWarning, &message);
+                fmi2Warning
+            }
+            Err(f) => {
+                self.fail(call, &f);
+                f.status
+            }
+        }
+    }
+
+    /// Makes the running call return fmi2Warning with `message` (if it
+    /// succeeds otherwise).
+    fn warn(&mut self, message: Option<String>) {
+        self.warnings.extend(message);
+    }
+
+    fn fail(&mut self, call: Call, f: &Failure) {
+        let category = Category::of_status(f.status);
+        self.logger.log(
+            f.status,
+            category,
+            &format!("{}: {}", call.name(), f.message),
+        );
+        let mode = &mut self.sim.mode;
+        match f.status {
+            fmi2Fatal => *mode = Mode::Fatal,
+            fmi2Error if *mode != Mode::Fatal => *mode = Mode::Error,
+            fmi2Discard if call == Call::DoStep => *mode = Mode::StepFailed,
+            _ => {}
+        }
+    }
+
+    /// A panic inside `call`: fmi2Fatal, logged.
+    pub fn fatal(&mut self, call: Call, what: &str) {
+        let f = Failure {
+            status: fmi2Fatal,
+            message: format!("internal error (panic): {what}"),
+        };
+        self.fail(call, &f);
+    }
+
+    /// Logs an fmi2OK message in logEvents.
+    fn event(&self, message: &str) {
+        self.logger.log(fmi2OK, Category::Events, message);
+    }
+
+    /// fmi2SetDebugLogging.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&CStr]) -> Outcome {
+        self.logger
+            .set_categories(on, categories)
+            .map_err(Failure::error)
+    }
+
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(&mut self, tol: Option<f64>, start: f64, stop: Option<f64>) -> Outcome {
+        self.sim.setup(tol, start, stop)
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> Outcome {
+        self.sim.mode = Mode::InitializationMode;
+        self.event("fmi2EnterInitializationMode: initialization mode");
+        Ok(())
+    }
+
+    /// fmi2ExitInitializationMode: parameters are validated here; an
+    /// invalid one is an error naming it.
+    pub fn exit_initialization_mode(&mut self) -> Outcome {
+        self.sim.exit_initialization()?;
+        let warning = self.sim.voltage_warning();
+        self.warn(warning);
+        self.sim.mode = Mode::StepComplete;
+        self.event(&format!(
+            "fmi2ExitInitializationMode: ready at t = {} s",
+            self.sim.time
+        ));
+        Ok(())
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Outcome {
+        self.sim.mode = Mode::Terminated;
+        self.event("fmi2Terminate: terminated");
+        Ok(())
+    }
+
+    /// fmi2Reset: every variable back to its start value; the logging
+    /// settings and the instance name are kept.
+    pub fn reset(&mut self) -> Outcome {
+        self.sim = Simulation::start();
+        self.event("fmi2Reset: back to the start values");
+        Ok(())
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(&self, vrs: &[fmi2ValueReference], out: &mut [f64]) -> Outcome {
+        let vars = resolve(vrs)?;
+        let values = self.sim.get_reals(&vars)?;
+        finite(&vars, &values, "")?;
+        out.copy_from_slice(&values);
+        Ok(())
+    }
+
+    /// fmi2GetInteger.
+    pub fn get_integer(&self, vrs: &[fmi2ValueReference], out: &mut [fmi2Integer]) -> Outcome {
+        let values = self.sim.get_integers(&resolve(vrs)?)?;
+        out.copy_from_slice(&values);
+        Ok(())
+    }
+
+    /// fmi2SetReal, all or nothing: inputs reach the model once, at the end.
+    /// fmi2Warning (the values are set) when |voltage| crosses max_voltage
+    /// or a load step takes the stress beyond yield_stress.
+    pub fn set_real(&mut self, vrs: &[fmi2ValueReference], values: &[f64]) -> Outcome {
+        let vars = resolve(vrs)?;
+        let mut next = self.sim.clone();
+        for (&var, &value) in vars.iter().zip(values) {
+            next.set_real(var, value)?;
+        }
+        next.apply_inputs()?;
+        let load_changed = next.inputs.load_force != self.sim.inputs.load_force;
+        let voltage = next.voltage_warning();
+        self.warn(voltage);
+        if load_changed {
+            self.warn(next.stress_warning());
+        }
+        self.sim = next;
+        Ok(())
+    }
+
+    /// fmi2SetInteger, all or nothing.
+    pub fn set_integer(&mut self, vrs: &[fmi2ValueReference], values: &[fmi2Integer]) -> Outcome {
+        let vars = resolve(vrs)?;
+        let mut next = self.sim.clone();
+        for (&var, &value) in vars.iter().zip(values) {
+            next.set_integer(var, value)?;
+        }
+        self.sim = next;
+        Ok(())
+    }
+
+    /// fmi2Get/SetBoolean and fmi2Get/SetString: this FMU has no such
+    /// variables, so only an empty list succeeds.
+    pub fn no_variables_of(&self, type_name: &str, vrs: &[fmi2ValueReference]) -> Outcome {
+        let Some(&vr) = vrs.first() else {
+            return Ok(());
+        };
+        let var = resolve(&[vr])?[0];
+        let spec = var.spec();
+        Err(Failure::error(format!(
+            "`{}` (vr {vr}) is a {}, not a {type_name}: this FMU has no {type_name} variables",
+            spec.name, spec.type_name
+        )))
+    }
+
+    /// fmi2GetFMUstate (`reuse`: NULL or a state to overwrite).
+    pub fn get_fmu_state(&self, reuse: fmi2FMUstate) -> Outcome<fmi2FMUstate> {
+        fmu_state::store(&self.sim, reuse, self.id)
+    }
+
+    /// fmi2SetFMUstate: also restores the state machine's state at saving.
+    pub fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Outcome {
+        self.sim = fmu_state::with(state, |saved| saved.clone())?;
+        Ok(())
+    }
+
+    /// fmi2FreeFMUstate: frees `*slot` (any instance's state) and clears it.
+    pub fn free_fmu_state(&mut self, slot: &mut fmi2FMUstate) -> Outcome {
+        fmu_state::free(*slot)?;
+        *slot = std::ptr::null_mut();
+        Ok(())
+    }
+
+    /// fmi2SerializedFMUstateSize.
+    pub fn serialized_size(&self, state: fmi2FMUstate) -> Outcome<usize> {
+        fmu_state::with(state, |saved| fmu_state::serialize(saved).len())
+    }
+
+    /// fmi2SerializeFMUstate: `out` must have the size
+    /// fmi2SerializedFMUstateSize gave.
+    pub fn serialize(&self, state: fmi2FMUstate, out: &mut [u8]) -> Outcome {
+        let bytes = fmu_state::with(state, |saved| fmu_state::serialize(saved))?;
+        if bytes.len() != out.len() {
+            return Err(Failure::error(format!(
+                "the buffer has {} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
+                out.len(),
+                bytes.len()
+            )));
+        }
+        out.copy_from_slice(&bytes);
+        Ok(())
+    }
+
+    /// fmi2DeSerializeFMUstate: the restored model is checked as a whole
+    /// (see [`Simulation::check_restored`]): well-formed bytes can still hold
+    /// an inconsistent state. `reuse`: NULL or a state to overwrite.
+    pub fn deserialize(&self, bytes: &[u8], reuse: fmi2FMUstate) -> Outcome<fmi2FMUstate> {
+        let sim = fmu_state::deserialize(bytes)?;
+        fmu_state::store(&sim, reuse, self.id)
+    }
+}
+
+fn check_request(r: &Request, name: &str) -> Result<(), String> {
+    if name.is_empty() {
+        return Err("the instance name is NULL or empty".into());
+    }
+    match r.guid.map(CStr::to_bytes) {
+        None => return Err("fmuGUID is NULL".into()),
+        Some(g) if g != GUID.as_bytes() => {
+            let g = String::from_utf8_lossy(g);
+            return Err(format!("fmuGUID {g} is not this FMU's GUID {GUID}"));
+        }
+        _ => {}
+    }
+    if r.fmu_type != fmi2CoSimulation {
+        return Err(format!(
+            "fmuType {} is not supported: this FMU implements Co-Simulation only (fmi2CoSimulation = 1)",
+            r.fmu_type
+        ));
+    }
+    Ok(())
+}
+
+/// The guard on every value returned with fmi2OK (fmi2GetReal,
+/// fmi2GetRealOutputDerivatives, fmi2GetDirectionalDerivative): a NaN or
+/// infinite value is an error naming the variable, never a result. `what`
+/// says which quantity of the variable it is (e.g. "the derivative of ").
+fn finite(vars: &[Var], values: &[f64], what: &str) -> Outcome {
+    match vars.iter().zip(values).find(|(_, v)| !v.is_finite()) {
+        None => Ok(()),
+        Some((var, v)) => Err(Failure::error(format!(
+            "{what}`{}` would be {v}: the model gives no finite value here \
+             (extreme parameters, inputs or seeds); nothing is returned",
+            var.spec().name
+        ))),
+    }
+}
+
+/// The variables of a list of value references; an unknown one is an error.
+fn resolve(vrs: &[fmi2ValueReference]) -> Outcome<Vec<Var>> {
+    let one = |&vr: &fmi2ValueReference| {
+        Var::from_vr(vr).ok_or_else(|| Failure::error(format!("unknown value reference {vr}")))
+    };
+    vrs.iter().map(one).collect()
+}
