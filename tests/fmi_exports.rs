@@ -5,6 +5,8 @@
 //! The script needs binutils (nm, objdump, readelf); without them the tests
 //! print why and pass without checking.
 
+#![cfg(unix)]
+
 mod fmi_support;
 
 use std::path::{Path, PathBuf};

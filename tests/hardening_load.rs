@@ -13,6 +13,8 @@
 //! run is 10⁷ = 2.8 h: `SMA_LOAD_STEPS=10000000 cargo test --release
 //! --test hardening_load -- --nocapture`).
 
+#![cfg(unix)]
+
 mod fmi_support;
 
 use fmi2_importer::Status;

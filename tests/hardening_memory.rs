@@ -8,6 +8,8 @@
 //!
 //! `SMA_MEMCHECK_CYCLES` cycles (default 100; the script passes its own).
 
+#![cfg(unix)]
+
 mod fmi_support;
 
 use fmi2_importer::{Options, Status};

@@ -7,6 +7,7 @@ pub mod rng;
 
 use fmi2_importer::{Fmu, Instance, LogMessage, Status};
 use sma_actuator::fmi2::variables::vr;
+use std::env::consts::{DLL_PREFIX, DLL_SUFFIX};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
@@ -18,7 +19,7 @@ pub use sma_actuator::fmi2::GUID;
 /// construction; else target/<profile> (scripts/test.sh's fast-release, or
 /// debug, release) of CARGO_TARGET_DIR or the manifest.
 pub fn library_path() -> PathBuf {
-    let name = "libsma_actuator.so";
+    let name = &format!("{DLL_PREFIX}sma_actuator{DLL_SUFFIX}");
     let exe = std::env::current_exe().expect("test binary path");
     if let Some(deps) = exe.parent().filter(|d| d.join(name).exists()) {
         return deps.join(name);
