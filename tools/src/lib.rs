@@ -8,5 +8,6 @@
 // `!(x > 0.0)` is written on purpose throughout: NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod binary_check;
 pub mod package;
 pub mod studies;

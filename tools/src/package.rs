@@ -5,13 +5,15 @@
 //!
 //! ```text
 //! modelDescription.xml
-//! binaries/linux64/SmaBipennateActuator.so
+//! binaries/<platform>/SmaBipennateActuator.{so,dll,dylib}   each one built
 //! documentation/index.html
+//! documentation/licenses/...   the project's and those linked statically
 //! ```
 //!
 //! Entries are deflated, named with `/` separators and stamped with the zip
 //! epoch (1980-01-01), so the same parts always give the same bytes.
 
+use crate::binary_check::Platform;
 use sma_actuator::fmi2::variables::VariableSpec;
 use std::fmt::Write as _;
 use std::io::{self, Cursor, Read, Seek, Write};
@@ -22,13 +24,42 @@ use zip::{CompressionMethod, ZipArchive, ZipWriter};
 /// The FMU's model identifier: the name of the binary and of the archive.
 pub use sma_actuator::fmi2::MODEL_IDENTIFIER;
 
-/// The platform folder of the binary inside the archive.
+/// The platform folder of the binary that [`extract_binary`] takes out.
 pub const PLATFORM: &str = "linux64";
 
-/// Where the binary sits inside the archive.
+/// Where the linux64 binary sits inside the archive.
 pub fn binary_entry() -> String {
     format!("binaries/{PLATFORM}/{MODEL_IDENTIFIER}.so")
 }
+
+/// Where the binary of `p` sits inside the archive.
+pub fn platform_entry(p: &Platform) -> String {
+    format!("binaries/{}/{MODEL_IDENTIFIER}.{}", p.folder, p.ext)
+}
+
+/// `documentation/licenses/`: the project's license and those of what the
+/// binaries link statically (the texts are in the repository's licenses/).
+pub const LICENSES: [(&str, &[u8]); 7] = [
+    ("LICENSE.txt", include_bytes!("../../LICENSE")),
+    (
+        "THIRD-PARTY.md",
+        include_bytes!("../../licenses/THIRD-PARTY.md"),
+    ),
+    ("MIT.txt", include_bytes!("../../licenses/MIT.txt")),
+    (
+        "Apache-2.0.txt",
+        include_bytes!("../../licenses/Apache-2.0.txt"),
+    ),
+    ("GPL-3.0.txt", include_bytes!("../../licenses/GPL-3.0.txt")),
+    (
+        "GCC-runtime-library-exception-3.1.txt",
+        include_bytes!("../../licenses/GCC-runtime-library-exception-3.1.txt"),
+    ),
+    (
+        "mingw-w64.txt",
+        include_bytes!("../../licenses/mingw-w64.txt"),
+    ),
+];
 
 /// Why packaging or unpacking failed.
 #[derive(Debug)]
@@ -62,14 +93,16 @@ impl From<zip::result::ZipError> for PackageError {
     }
 }
 
-/// The three parts of the archive.
+/// The parts of the archive.
 pub struct Contents<'a> {
     /// `modelDescription.xml`.
     pub model_description: &'a str,
-    /// The shared library for linux64.
-    pub binary: &'a [u8],
+    /// The shared library of each platform included, each platform once.
+    pub binaries: &'a [(Platform, &'a [u8])],
     /// `documentation/index.html`.
     pub documentation: &'a str,
+    /// `documentation/licenses/<name>`.
+    pub licenses: &'a [(&'a str, &'a [u8])],
 }
 
 /// The archive as bytes.
@@ -78,17 +111,17 @@ pub fn fmu_bytes(c: &Contents) -> Result<Vec<u8>, PackageError> {
     let options = SimpleFileOptions::default()
         .compression_method(CompressionMethod::Deflated)
         .unix_permissions(0o644);
-    let entries: [(String, &[u8]); 3] = [
-        (
-            "modelDescription.xml".into(),
-            c.model_description.as_bytes(),
-        ),
-        (binary_entry(), c.binary),
-        (
-            "documentation/index.html".into(),
-            c.documentation.as_bytes(),
-        ),
-    ];
+    let mut entries: Vec<(String, &[u8])> = vec![(
+        "modelDescription.xml".into(),
+        c.model_description.as_bytes(),
+    )];
+    entries.extend(c.binaries.iter().map(|(p, b)| (platform_entry(p), *b)));
+    entries.push((
+        "documentation/index.html".into(),
+        c.documentation.as_bytes(),
+    ));
+    let licenses = c.licenses.iter();
+    entries.extend(licenses.map(|(n, b)| (format!("documentation/licenses/{n}"), *b)));
     for (name, bytes) in entries {
         zip.start_file(name, options)?;
         zip.write_all(bytes).map_err(zip::result::ZipError::Io)?;
@@ -150,10 +183,16 @@ pub const PAPER: &str = "K. L. Chaurasiya, A. Sri Harsha, Y. Sinha, B. Bhattacha
 Design and development of non-magnetic hierarchical actuator powered by shape memory alloy \
 based bipennate muscle. Scientific Reports 12, 10758 (2022), doi:10.1038/s41598-022-14848-w.";
 
-/// `documentation/index.html`: what the model is, every variable with its
-/// unit, start value and description, the modelling choices (an HTML
-/// fragment, or a placeholder) and the paper reference.
-pub fn documentation_html(vars: &[VariableSpec], guid: &str, modelling: Option<&str>) -> String {
+/// `documentation/index.html`: what the model is, the platforms of the
+/// binaries with the oldest system of each, every variable with its unit,
+/// start value and description, the modelling choices (an HTML fragment, or
+/// a placeholder) and the paper reference.
+pub fn documentation_html(
+    vars: &[VariableSpec],
+    guid: &str,
+    platforms: &[Platform],
+    modelling: Option<&str>,
+) -> String {
     let mut h = String::new();
     h.push_str(concat!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\">",
@@ -175,6 +214,7 @@ pub fn documentation_html(vars: &[VariableSpec], guid: &str, modelling: Option<&
         "<p>Model identifier <code>{MODEL_IDENTIFIER}</code>, GUID <code>{}</code>.</p>",
         escape(guid)
     );
+    platforms_table(&mut h, platforms);
     variables_table(&mut h, vars);
     h.push_str("<h2>Modelling choices</h2>\n");
     h.push_str(modelling.unwrap_or(MODELLING_PLACEHOLDER));
@@ -212,6 +252,23 @@ pub fn markdown_fragment(markdown: &str) -> String {
     let mut out = String::new();
     html::push_html(&mut out, events);
     out
+}
+
+/// The binaries in this archive and the oldest system each runs on.
+fn platforms_table(h: &mut String, platforms: &[Platform]) {
+    h.push_str("<h2>Platforms</h2>\n<table>\n<tr><th>folder</th><th>binary</th>");
+    h.push_str("<th>runs on</th></tr>\n");
+    for p in platforms {
+        let _ = writeln!(
+            h,
+            "<tr><td><code>binaries/{}</code></td><td><code>{MODEL_IDENTIFIER}.{}</code></td><td>{}</td></tr>",
+            p.folder,
+            p.ext,
+            escape(p.min_os)
+        );
+    }
+    h.push_str("</table>\n<p>The licenses of the project and of what the binaries link ");
+    h.push_str("statically are in <code>documentation/licenses/</code>.</p>\n");
 }
 
 /// The causalities, in the order users look for them, with their headings.
@@ -281,16 +338,22 @@ pub fn escape(s: &str) -> String {
 mod tests {
     use super::*;
 
+    use crate::binary_check::PLATFORMS;
+
+    const BINARIES: [(Platform, &[u8]); 2] =
+        [(PLATFORMS[0], b"\x7fELF fake"), (PLATFORMS[2], b"MZ fake")];
+
     fn contents() -> Contents<'static> {
         Contents {
             model_description: "<fmiModelDescription/>",
-            binary: b"\x7fELF fake",
+            binaries: &BINARIES,
             documentation: "<html></html>",
+            licenses: &[("MIT.txt", b"MIT")],
         }
     }
 
     #[test]
-    fn archive_has_the_three_entries_deflated_with_slashes() {
+    fn archive_has_the_entries_deflated_with_slashes() {
         let bytes = fmu_bytes(&contents()).unwrap();
         let mut zip = ZipArchive::new(Cursor::new(&bytes)).unwrap();
         let mut names = Vec::new();
@@ -304,7 +367,9 @@ mod tests {
             [
                 "modelDescription.xml",
                 "binaries/linux64/SmaBipennateActuator.so",
-                "documentation/index.html"
+                "binaries/win64/SmaBipennateActuator.dll",
+                "documentation/index.html",
+                "documentation/licenses/MIT.txt"
             ]
         );
         let so = read_entry(Cursor::new(&bytes), &binary_entry()).unwrap();
@@ -329,7 +394,7 @@ mod tests {
     #[test]
     fn documentation_lists_variables_and_escapes() {
         let vars = sma_actuator::fmi2::variables::VARIABLES;
-        let html = documentation_html(vars, "{g}", Some("<p>notes & more</p>"));
+        let html = documentation_html(vars, "{g}", &PLATFORMS, Some("<p>notes & more</p>"));
         for v in vars {
             assert!(
                 html.contains(&format!("<code>{}</code>", escape(v.name))),
@@ -339,7 +404,15 @@ mod tests {
         }
         assert!(html.contains("<p>notes & more</p>"));
         assert!(html.contains("bipennate muscle"));
-        let placeholder = documentation_html(vars, "{g}", None);
+        for p in PLATFORMS {
+            assert!(
+                html.contains(&format!("binaries/{}", p.folder)),
+                "{}",
+                p.folder
+            );
+            assert!(html.contains(&escape(p.min_os)), "{}", p.min_os);
+        }
+        let placeholder = documentation_html(vars, "{g}", &PLATFORMS[..1], None);
         assert!(placeholder.contains(MODELLING_PLACEHOLDER));
         assert_eq!(escape("a<b&\"c\""), "a&lt;b&amp;&quot;c&quot;");
     }

@@ -183,3 +183,79 @@ fn simulate_rejects_an_fmu_that_is_not_one() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("zip"));
 }
+
+/// `package` checks each binary: a text file is refused with the option,
+/// the rule and the value, and no archive is written.
+#[test]
+fn package_refuses_a_file_that_is_no_fmu_binary() {
+    let dir = scratch("notbinary");
+    let fmu = dir.join("x.fmu");
+    for option in ["--so", "--dll", "--dylib"] {
+        let o = run(&["package", option, "README.md", "--out", s(&fmu)]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{option}: {err}");
+        assert!(
+            err.contains(&format!("{option} README.md: must be")),
+            "{err}"
+        );
+        assert!(err.contains("shared library"), "{err}");
+        assert!(err.contains("exporting the fmi2 functions"), "{err}");
+        assert!(!fmu.exists());
+    }
+    // The Linux library where the Windows one belongs.
+    let o = run(&["package", "--dll", s(&cdylib()), "--out", s(&fmu)]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("must be a PE X86_64 shared library (win64)"),
+        "{err}"
+    );
+    assert!(err.contains("Elf"), "{err}");
+}
+
+/// `--binaries DIR` takes every platform folder present and says which
+/// are missing; an empty folder is an error naming it.
+#[test]
+fn package_takes_the_platforms_of_a_binaries_folder() {
+    let dir = scratch("binaries");
+    let linux = dir.join("bin/linux64");
+    std::fs::create_dir_all(&linux).unwrap();
+    let fmu = dir.join("x.fmu");
+    let o = run(&[
+        "package",
+        "--binaries",
+        s(&dir.join("bin")),
+        "--out",
+        s(&fmu),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("holds none"));
+    std::fs::copy(cdylib(), linux.join("SmaBipennateActuator.so")).unwrap();
+    let o = run(&[
+        "package",
+        "--binaries",
+        s(&dir.join("bin")),
+        "--out",
+        s(&fmu),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = stdout(&o);
+    assert!(
+        out.contains("binaries/linux64/SmaBipennateActuator.so"),
+        "{out}"
+    );
+    assert!(
+        out.contains("not in it: aarch64-linux, win64, darwin64, aarch64-darwin"),
+        "{out}"
+    );
+    // The same binary twice is refused.
+    let o = run(&[
+        "package",
+        "--binaries",
+        s(&dir.join("bin")),
+        "--so",
+        s(&cdylib()),
+        "--out",
+        s(&fmu),
+    ]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("both the linux64 binary"));
+}

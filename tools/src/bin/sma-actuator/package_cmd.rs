@@ -1,7 +1,8 @@
 //! `sma-actuator package`: gathers the parts of the `.fmu` and zips them.
 
 use clap::Args;
-use sma_actuator::fmi2::{variables::VARIABLES, GUID, MODEL_DESCRIPTION_XML};
+use sma_actuator::fmi2::{variables::VARIABLES, GUID, MODEL_DESCRIPTION_XML, MODEL_IDENTIFIER};
+use sma_actuator_tools::binary_check::{self, Platform, PLATFORMS};
 use sma_actuator_tools::package::{self, Contents};
 use std::error::Error;
 use std::path::{Path, PathBuf};
@@ -19,10 +20,23 @@ pub struct PackageArgs {
         default_value = "target/fmu/SmaBipennateActuator.fmu"
     )]
     pub out: PathBuf,
-    /// The FMU shared library [default: libsma_actuator.so next to this
-    /// executable, i.e. in the same target/release or target/debug].
+    /// A folder laid out as the archive's binaries/: every
+    /// <platform>/SmaBipennateActuator.{so,dll,dylib} in it goes in
+    /// (scripts/cross/build-fmu-binaries.sh writes one).
+    #[arg(long, value_name = "DIR")]
+    pub binaries: Option<PathBuf>,
+    /// A Linux FMU library: x86_64 goes to linux64, aarch64 to
+    /// aarch64-linux [default, when no binary is given: libsma_actuator.so
+    /// next to this executable, i.e. in the same target/release].
     #[arg(long, value_name = "PATH")]
-    pub so: Option<PathBuf>,
+    pub so: Vec<PathBuf>,
+    /// The Windows x64 FMU library (win64).
+    #[arg(long, value_name = "PATH")]
+    pub dll: Vec<PathBuf>,
+    /// A Mac FMU library: its x86_64 slice makes darwin64, its arm64 slice
+    /// aarch64-darwin (a universal dylib goes to both).
+    #[arg(long, value_name = "PATH")]
+    pub dylib: Vec<PathBuf>,
     /// Modelling notes for documentation/index.html: an HTML fragment, or
     /// Markdown if the name ends in .md [default: docs/modelling.html, else
     /// docs/modelling.md; a placeholder pointing to the README if neither].
@@ -30,36 +44,167 @@ pub struct PackageArgs {
     pub modelling: Option<PathBuf>,
 }
 
+/// One binary that goes in: its platform, where it came from, its bytes.
+struct Binary {
+    platform: Platform,
+    from: String,
+    bytes: Vec<u8>,
+}
+
 /// Runs the command.
 pub fn run(args: &PackageArgs) -> Result<(), Box<dyn Error>> {
-    let so = match &args.so {
-        Some(p) => p.clone(),
-        None => beside_executable()?,
-    };
-    let binary = std::fs::read(&so).map_err(|e| {
-        format!(
-            "cannot read the FMU library {}: {e} (run `cargo build --release` first, or pass --so)",
-            so.display()
-        )
-    })?;
+    let binaries = gather(args)?;
     let modelling = read_modelling(args.modelling.as_deref())?;
-    let documentation = package::documentation_html(VARIABLES, GUID, modelling.as_deref());
+    let platforms: Vec<Platform> = binaries.iter().map(|b| b.platform).collect();
+    let documentation =
+        package::documentation_html(VARIABLES, GUID, &platforms, modelling.as_deref());
+    let parts: Vec<(Platform, &[u8])> = binaries
+        .iter()
+        .map(|b| (b.platform, b.bytes.as_slice()))
+        .collect();
     package::write_fmu(
         &args.out,
         &Contents {
             model_description: MODEL_DESCRIPTION_XML,
-            binary: &binary,
+            binaries: &parts,
             documentation: &documentation,
+            licenses: &package::LICENSES,
         },
     )?;
     println!(
-        "wrote {} ({} from {}, {} variables, GUID {GUID})",
+        "wrote {} ({} variables, GUID {GUID}) with",
         args.out.display(),
-        package::binary_entry(),
-        so.display(),
         VARIABLES.len()
     );
+    for b in &binaries {
+        println!("  {} from {}", package::platform_entry(&b.platform), b.from);
+    }
+    let absent: Vec<&str> = PLATFORMS
+        .iter()
+        .filter(|p| !platforms.contains(p))
+        .map(|p| p.folder)
+        .collect();
+    if !absent.is_empty() {
+        println!(
+            "  not in it: {} (scripts/cross/build-fmu-binaries.sh builds them; \
+             scripts/cross/install-toolchains.sh installs the toolchains)",
+            absent.join(", ")
+        );
+    }
     Ok(())
+}
+
+/// Every binary the options name, checked, each platform once.
+fn gather(args: &PackageArgs) -> Result<Vec<Binary>, Box<dyn Error>> {
+    let mut found = Vec::new();
+    if let Some(dir) = &args.binaries {
+        found.extend(from_folder(dir)?);
+    }
+    let given = args.so.iter().map(|p| ("--so", p));
+    let given = given.chain(args.dll.iter().map(|p| ("--dll", p)));
+    for (option, path) in given.chain(args.dylib.iter().map(|p| ("--dylib", p))) {
+        found.extend(from_option(option, path)?);
+    }
+    if found.is_empty() {
+        if args.binaries.is_some() {
+            let dir = args.binaries.as_deref().unwrap_or(Path::new("")).display();
+            return Err(format!(
+                "--binaries {dir}: must hold <platform>/{MODEL_IDENTIFIER}.<ext> for at least one of {}; it holds none",
+                folders()
+            )
+            .into());
+        }
+        found.extend(from_option("--so", &beside_executable()?)?);
+    }
+    for (i, b) in found.iter().enumerate() {
+        if let Some(a) = found[..i].iter().find(|a| a.platform == b.platform) {
+            return Err(format!(
+                "{} and {} are both the {} binary: give one",
+                a.from, b.from, b.platform.folder
+            )
+            .into());
+        }
+    }
+    found.sort_by_key(|b| PLATFORMS.iter().position(|p| *p == b.platform));
+    Ok(found)
+}
+
+fn folders() -> String {
+    PLATFORMS.map(|p| p.folder).join(", ")
+}
+
+/// The binaries under `dir`/<platform>/, each checked for its platform.
+fn from_folder(dir: &Path) -> Result<Vec<Binary>, Box<dyn Error>> {
+    let mut out = Vec::new();
+    for p in PLATFORMS {
+        let path = dir
+            .join(p.folder)
+            .join(format!("{MODEL_IDENTIFIER}.{}", p.ext));
+        if !path.exists() {
+            continue;
+        }
+        let bytes = std::fs::read(&path)
+            .map_err(|e| format!("--binaries {}: {}: {e}", dir.display(), path.display()))?;
+        binary_check::check(&p, &bytes).map_err(|e| {
+            format!(
+                "--binaries {}: {} must be {} exporting the fmi2 functions; it is {e}",
+                dir.display(),
+                path.display(),
+                binary_check::describe(&p)
+            )
+        })?;
+        let from = format!("--binaries {}", path.display());
+        out.push(Binary {
+            platform: p,
+            from,
+            bytes,
+        });
+    }
+    Ok(out)
+}
+
+/// The binary of one `--so`/`--dll`/`--dylib` option: every platform of
+/// that kind it passes the check for (a universal dylib passes two).
+fn from_option(option: &str, path: &Path) -> Result<Vec<Binary>, Box<dyn Error>> {
+    let ext = option.trim_start_matches('-');
+    let bytes = std::fs::read(path).map_err(|e| {
+        format!(
+            "{option} {}: cannot read it: {e} (run `cargo build --release` first)",
+            path.display()
+        )
+    })?;
+    let kinds: Vec<Platform> = PLATFORMS.into_iter().filter(|p| p.ext == ext).collect();
+    let results: Vec<_> = kinds
+        .iter()
+        .map(|p| binary_check::check(p, &bytes))
+        .collect();
+    let fits: Vec<Binary> = kinds
+        .iter()
+        .zip(&results)
+        .filter(|(_, r)| r.is_ok())
+        .map(|(p, _)| Binary {
+            platform: *p,
+            from: format!("{option} {}", path.display()),
+            bytes: bytes.clone(),
+        })
+        .collect();
+    if fits.is_empty() {
+        let wanted: Vec<String> = kinds
+            .iter()
+            .map(|p| format!("{} ({})", binary_check::describe(p), p.folder))
+            .collect();
+        let why = results
+            .into_iter()
+            .find_map(Result::err)
+            .unwrap_or_default();
+        return Err(format!(
+            "{option} {}: must be {} exporting the fmi2 functions; it is {why}",
+            path.display(),
+            wanted.join(" or ")
+        )
+        .into());
+    }
+    Ok(fits)
 }
 
 /// `libsma_actuator.so` in the folder of the running executable: cargo puts
