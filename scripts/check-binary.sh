@@ -4,12 +4,16 @@
 #   1. its dynamic symbol table defines exactly the 34 fmi2* functions of
 #      FMI 2.0 (fmi2Functions.h), global, and nothing else: no Rust-mangled
 #      symbol (_ZN..., _R...) and no other global function or object;
-#   2. it needs no GLIBC_x.y symbol version newer than the glibc of the
-#      machine running this script (the build machine, in CI);
-#   3. its NEEDED entries are only libc.so.6, libm.so.6, libgcc_s.so.1 and
-#      the dynamic loader ld-linux*.
+#   2. it needs no GLIBC_x.y symbol version newer than GLIBC_BASELINE if
+#      given, else than the glibc of the machine running this script: right
+#      for the native test build (tests/fmi_exports.rs). The .so that ships
+#      is the zigbuilt one, checked against 2.17 (scripts/cross/check-linux.sh,
+#      or this script with GLIBC_BASELINE 2.17);
+#   3. its NEEDED entries are only libc.so.6, libm.so.6, libgcc_s.so.1,
+#      the dynamic loader ld-linux*, and libpthread, libdl, librt (kept
+#      apart from libc before glibc 2.34, so needed by a 2.17 build).
 #
-# Usage: scripts/check-binary.sh PATH_TO_SO
+# Usage: scripts/check-binary.sh PATH_TO_SO [GLIBC_BASELINE]
 # Prints each check and its result; exits 0 if all pass, 1 if one fails,
 # 2 on a usage error or a missing tool.
 #
@@ -22,8 +26,8 @@
 # extern functions (src/fmi2/ffi.rs) and makes every other symbol local.
 set -euo pipefail
 
-if [ $# -ne 1 ]; then
-    echo "usage: $0 PATH_TO_SO" >&2
+if [ $# -lt 1 ] || [ $# -gt 2 ]; then
+    echo "usage: $0 PATH_TO_SO [GLIBC_BASELINE]" >&2
     exit 2
 fi
 so=$1
@@ -75,7 +79,7 @@ fmi2SetString
 fmi2SetupExperiment
 fmi2Terminate"
 
-allowed_needed='^(libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|ld-linux[-a-z0-9_.]*\.so\.[0-9]+)$'
+allowed_needed='^(libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|libpthread\.so\.0|libdl\.so\.2|librt\.so\.1|ld-linux[-a-z0-9_.]*\.so\.[0-9]+)$'
 
 checks=0
 failures=0
@@ -142,7 +146,9 @@ else
 fi
 
 # ------------------------------------------------- 2. glibc versions
-host_glibc=$(getconf GNU_LIBC_VERSION 2>/dev/null | awk '{print $2}' || true)
+limit_name=${2:+the baseline glibc}
+limit_name=${limit_name:-this machine\'s glibc}
+host_glibc=${2:-$(getconf GNU_LIBC_VERSION 2>/dev/null | awk '{print $2}' || true)}
 if [ -z "$host_glibc" ]; then
     host_glibc=$(ldd --version 2>/dev/null | head -n 1 | grep -oE '[0-9]+\.[0-9]+(\.[0-9]+)?$' || true)
 fi
@@ -152,16 +158,16 @@ newest=$(printf '%s\n' "$needed_versions" | tail -n 1)
 if [ -z "$host_glibc" ]; then
     fail "cannot read this machine's glibc version (getconf GNU_LIBC_VERSION, ldd --version)"
 elif [ -z "$newest" ]; then
-    pass "needs no GLIBC symbol version (this machine: glibc $host_glibc)"
+    pass "needs no GLIBC symbol version ($limit_name: $host_glibc)"
 else
     newest_symbols=$(objdump -T "$so" | grep -F "(GLIBC_$newest)" | awk '{print $NF}' | sort -u | tr '\n' ' ')
     echo "        GLIBC versions referenced: $(printf '%s\n' "$needed_versions" | tr '\n' ' ')"
     echo "        newest, GLIBC_$newest, for: $newest_symbols"
     top=$(printf '%s\n%s\n' "$newest" "$host_glibc" | sort -V | tail -n 1)
     if [ "$top" = "$host_glibc" ]; then
-        pass "needs glibc >= $newest, not newer than this machine's glibc $host_glibc"
+        pass "needs glibc >= $newest, not newer than $limit_name $host_glibc"
     else
-        fail "needs GLIBC_$newest, newer than this machine's glibc $host_glibc"
+        fail "needs GLIBC_$newest, newer than $limit_name $host_glibc"
     fi
 fi
 other_versions=$(objdump -p "$so" | awk '
@@ -176,7 +182,7 @@ fi
 needed=$(readelf -d "$so" | awk '/\(NEEDED\)/ {gsub(/[][]/, "", $NF); print $NF}')
 bad_needed=$(printf '%s\n' "$needed" | grep -vE "$allowed_needed" | grep . || true)
 if [ -z "$bad_needed" ]; then
-    pass "NEEDED only among libc.so.6, libm.so.6, libgcc_s.so.1, ld-linux*: $(printf '%s\n' "$needed" | tr '\n' ' ')"
+    pass "NEEDED only among libc, libm, libgcc_s, ld-linux*, libpthread, libdl, librt: $(printf '%s\n' "$needed" | tr '\n' ' ')"
 else
     fail "NEEDED entries outside libc, libm, libgcc_s, ld-linux:"
     list "$bad_needed"

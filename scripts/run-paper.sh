@@ -4,7 +4,8 @@
 # loads it), printing the per-cycle table beside the paper's figures. Then
 # once more natively with the preset that uses the paper's measured resistance.
 #
-# Outputs: target/fmu/SmaBipennateActuator.fmu, out/*.csv, out/*.png.
+# Outputs: target/fmu/SmaBipennateActuator.fmu (every platform whose
+# toolchain is installed), out/*.csv, out/*.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,7 +17,15 @@ fmu=target/fmu/SmaBipennateActuator.fmu
 cargo build --release
 bin="$target/release/sma-actuator"
 
-"$bin" package --so "$target/release/libsma_actuator.so" --out "$fmu"
+# Every platform when the cross toolchains are here: linux64 (glibc 2.17),
+# win64, aarch64-linux, darwin (scripts/cross/build-fmu-binaries.sh).
+if bash scripts/cross/have-toolchains.sh; then
+    bash scripts/cross/build-fmu-binaries.sh
+    "$bin" package --binaries "$target/fmu-binaries/binaries" --out "$fmu"
+else
+    echo "only linux64 from this build; for all platforms: scripts/cross/install-toolchains.sh, then again"
+    "$bin" package --so "$target/release/libsma_actuator.so" --out "$fmu"
+fi
 
 echo
 echo "== Table 1 parameters, through the FMU ($fmu) =="

@@ -8,7 +8,27 @@ cd "$(dirname "$0")/.."
 target="${CARGO_TARGET_DIR:-target}"
 fmu=target/fmu/SmaBipennateActuator.fmu
 
-step() { printf '\n== %s ==\n' "$*"; }
+# Each step's wall time, printed as it ends and all together at the end.
+times=()
+step_name="" step_start=$(date +%s)
+step_end() {
+    [ -z "$step_name" ] || times+=("$(($(date +%s) - step_start)) s  $step_name")
+}
+step() {
+    step_end
+    step_name="$*" step_start=$(date +%s)
+    printf '\n== %s ==\n' "$*"
+}
+trap 'step_end; step_name=""; printf "\n== wall time per step ==\n"; printf "  %s\n" "${times[@]}"' EXIT
+
+# The cross part (scripts/cross/: win64, aarch64-linux, the Mac; the
+# glibc-2.17 linux64 .so that ships) runs when the toolchains are here; CI
+# (CI set) fails without them.
+cross=1
+if ! bash scripts/cross/have-toolchains.sh; then
+    [ -z "${CI:-}" ] || { echo "CI is set: the cross toolchains are required" >&2; exit 1; }
+    cross=0
+fi
 
 step "cargo fmt --check"
 cargo fmt --all -- --check
@@ -30,7 +50,20 @@ step "build, check and package the FMU"
 cargo build --release
 # Only the fmi2* symbols exported, no glibc newer than this machine's.
 bash scripts/check-binary.sh "$target/release/libsma_actuator.so"
-"$target/release/sma-actuator" package --so "$target/release/libsma_actuator.so" --out "$fmu"
+if [ "$cross" -eq 1 ]; then
+    # Built, stripped and checked (exports, glibc <= 2.17, imports, Mac
+    # signature) into $target/fmu-binaries/binaries/<platform>/.
+    step "cross builds: linux64 (glibc 2.17), win64, aarch64-linux, darwin"
+    bash scripts/cross/build-fmu-binaries.sh
+    step "paper protocol on linux64, win64 (wine), aarch64-linux (qemu): same bits"
+    bash scripts/cross/run-paper-platforms.sh "$target/fmu-binaries/binaries"
+    step "the package's Rust tests for win64 under wine"
+    bash scripts/cross/test-win64-wine.sh
+    step "package every platform"
+    "$target/release/sma-actuator" package --binaries "$target/fmu-binaries/binaries" --out "$fmu"
+else
+    "$target/release/sma-actuator" package --so "$target/release/libsma_actuator.so" --out "$fmu"
+fi
 
 step "python venv (.venv)"
 if [ ! -x .venv/bin/python ]; then
@@ -38,6 +71,11 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 
+step "cross-check tree (target/cross-check)"
+PATH="$PWD/.venv/bin:$PATH" bash scripts/cross/cross-check.sh "$fmu" target/cross-check "$target/release/sma-actuator"
+
+# On the packaged .fmu: with the cross part, its linux64 binary is the
+# zigbuilt glibc-2.17 .so that ships.
 step "pytest tests/python"
 SMA_ACTUATOR_BIN="$target/release/sma-actuator" SMA_ACTUATOR_FMU="$fmu" \
-    .venv/bin/python -m pytest tests/python
+    SMA_CROSS_CHECK_DIR=target/cross-check .venv/bin/python -m pytest tests/python
