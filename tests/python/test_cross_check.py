@@ -75,3 +75,16 @@ def test_fmpy_result_matches_the_reference_on_linux64():
     # Not only inside fmpy's band: the peak temperature to 1e-6 relative.
     peak = np.max(result["wire_temperature"])
     assert abs(peak / np.max(reference["wire_temperature"]) - 1) < 1e-6
+
+
+def test_documentation_names_each_platform_and_the_licenses_are_in():
+    fmu = model_dirs()[0] / f"{MODEL}.fmu"
+    with zipfile.ZipFile(fmu) as z:
+        names = z.namelist()
+        html = z.read("documentation/index.html").decode()
+    platforms = {n.split("/")[1] for n in names if re.match(r"binaries/[^/]+/[^/]+$", n)}
+    assert "linux64" in platforms
+    for p in platforms:
+        assert f"<code>binaries/{p}</code>" in html, p
+    for lic in ["LICENSE.txt", "THIRD-PARTY.md", "MIT.txt", "Apache-2.0.txt"]:
+        assert f"documentation/licenses/{lic}" in names, lic
