@@ -19,7 +19,7 @@ step() {
     step_name="$*" step_start=$(date +%s)
     printf '\n== %s ==\n' "$*"
 }
-trap 'step_end; step_name=""; printf "\n== wall time per step ==\n"; printf "  %s\n" "${times[@]}"' EXIT
+trap 'step_end; step_name=""; [ ${#times[@]} -eq 0 ] || { printf "\n== wall time per step ==\n"; printf "  %s\n" "${times[@]}"; }' EXIT
 
 # The cross part (scripts/cross/: win64, aarch64-linux, the Mac; the
 # glibc-2.17 linux64 .so that ships) runs when the toolchains are here; CI
