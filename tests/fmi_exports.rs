@@ -9,6 +9,8 @@
 //! Linux only: the checks are of an ELF binary.
 #![cfg(target_os = "linux")]
 
+#![cfg(unix)]
+
 mod fmi_support;
 
 use std::path::{Path, PathBuf};
