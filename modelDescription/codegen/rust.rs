@@ -16,19 +16,50 @@ pub fn variable_table(spec: &Interface, guid: &str) -> String {
          /// The modelIdentifier: the binary's name inside the .fmu.\n\
          pub const MODEL_IDENTIFIER: &str = {:?};\n\
          /// The log categories of modelDescription.xml, in order.\n\
-         pub const LOG_CATEGORIES: &[&str] = &{:?};\n",
+         pub const LOG_CATEGORIES: &[&str] = &{:?};\n\
+         /// numberOfEventIndicators.\n\
+         pub const NUMBER_OF_EVENT_INDICATORS: usize = {};\n",
         spec.model.model_identifier,
         spec.log_categories
             .iter()
             .map(|c| c.name.as_str())
             .collect::<Vec<_>>(),
+        spec.model.event_indicators,
     );
     var_enum(&mut out, &spec.variables);
     var_impl(&mut out, &spec.variables, n);
     vr_consts(&mut out, &spec.variables);
     table(&mut out, &spec.variables);
     dependencies(&mut out, &spec.variables);
+    states(&mut out, spec);
     out
+}
+
+/// ModelStructure/Derivatives as data: the state vector in order.
+fn states(out: &mut String, spec: &Interface) {
+    out.push_str(
+        "\n/// The continuous states in state-vector order: (state, its derivative,\n\
+         /// nominal, the knowns the derivative depends on).\n\
+         pub const STATES: &[(Var, Var, f64, &[Var])] = &[\n",
+    );
+    for d in spec.derivatives() {
+        let state = d.derivative.as_deref().expect("a derivative");
+        let nominal = spec.find(state).and_then(|s| s.nominal).expect("validated");
+        let deps: Vec<String> = d
+            .depends_on
+            .iter()
+            .flatten()
+            .map(|k| format!("Var::{}", camel(k)))
+            .collect();
+        let _ = writeln!(
+            out,
+            "    (Var::{}, Var::{}, {nominal:?}, &[{}]),",
+            camel(state),
+            camel(&d.name),
+            deps.join(", ")
+        );
+    }
+    out.push_str("];\n");
 }
 
 fn var_enum(out: &mut String, vars: &[Variable]) {
@@ -121,7 +152,8 @@ fn table(out: &mut String, vars: &[Variable]) {
 /// ModelStructure/Outputs as data, so the code can be checked against it.
 fn dependencies(out: &mut String, vars: &[Variable]) {
     out.push_str(
-        "\n/// Each output and the inputs it depends on directly (ModelStructure/Outputs).\n\
+        "\n/// Each output and the inputs and states it depends on directly\n\
+         /// (ModelStructure/Outputs).\n\
          pub const OUTPUT_DEPENDENCIES: &[(Var, &[Var])] = &[\n",
     );
     for v in vars.iter().filter(|v| v.causality == "output") {

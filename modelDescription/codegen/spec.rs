@@ -30,6 +30,9 @@ pub struct Model {
     pub description: String,
     pub author: String,
     pub license: String,
+    /// numberOfEventIndicators: the switching functions of the physics
+    /// (Model Exchange; the Rust side checks it against the model).
+    pub event_indicators: u32,
 }
 
 #[derive(Debug, Deserialize, Serialize)]
@@ -131,6 +134,11 @@ pub struct Variable {
     pub description: String,
     pub depends_on: Option<Vec<String>>,
     pub initial_depends_on: Option<Vec<String>>,
+    /// For a state derivative: the name of its continuous state (the XML
+    /// `derivative` attribute is that variable's index).
+    pub derivative: Option<String>,
+    /// The state's nominal magnitude (FMI `nominal`).
+    pub nominal: Option<f64>,
     /// Set for a parameter of the model (`physics::Parameters`). Not part
     /// of the FMI interface: neither in the XML nor in the GUID.
     #[serde(default, skip_serializing)]
@@ -325,18 +333,24 @@ impl Interface {
     }
 
     fn check_dependencies(&self, v: &Variable) -> Result<(), String> {
-        let is_output = v.causality == "output";
+        let is_output = v.causality == "output" || v.derivative.is_some();
         match (&v.depends_on, is_output) {
-            (None, true) => return Err("an output needs `depends_on` (may be empty)".into()),
-            (Some(_), false) => return Err("only outputs have `depends_on`".into()),
+            (None, true) => {
+                return Err("an output or derivative needs `depends_on` (may be empty)".into())
+            }
+            (Some(_), false) => return Err("only outputs and derivatives have `depends_on`".into()),
             _ => {}
         }
         for name in v.depends_on.iter().flatten() {
-            if self.find(name).map(|k| k.causality.as_str()) != Some("input") {
-                return Err(format!("depends_on `{name}` is not an input"));
+            let input = self.find(name).map(|k| k.causality.as_str()) == Some("input");
+            if !(input || self.is_state(name)) {
+                return Err(format!(
+                    "depends_on `{name}` is neither an input nor a state"
+                ));
             }
         }
-        if v.initial_depends_on.is_some() && !is_initial_unknown(v) {
+        self.check_state_of(v)?;
+        if v.initial_depends_on.is_some() && !self.is_initial_unknown(v) {
             return Err("`initial_depends_on` is only for initial unknowns".into());
         }
         for name in v.initial_depends_on.iter().flatten() {
@@ -348,6 +362,57 @@ impl Interface {
             }
         }
         Ok(())
+    }
+
+    /// A derivative's state: a continuous Real, before it in the file
+    /// (the order of the derivatives is that of the state vector).
+    fn check_state_of(&self, v: &Variable) -> Result<(), String> {
+        let Some(state) = &v.derivative else {
+            return match v.nominal {
+                Some(_) if !self.is_state(&v.name) => Err("only states have a `nominal`".into()),
+                Some(n) if !(n > 0.0 && n.is_finite()) => Err("`nominal` must be > 0".into()),
+                _ => Ok(()),
+            };
+        };
+        let Some(s) = self.find(state) else {
+            return Err(format!("derivative of `{state}`, which is not a variable"));
+        };
+        if s.type_name != "Real" || s.variability != "continuous" {
+            return Err(format!(
+                "derivative of `{state}`, which is not a continuous Real"
+            ));
+        }
+        if self.index_of(state) >= self.index_of(&v.name) {
+            return Err(format!(
+                "derivative of `{state}`, which must come before it"
+            ));
+        }
+        if s.nominal.is_none() {
+            return Err(format!("state `{state}` needs a `nominal`"));
+        }
+        Ok(())
+    }
+
+    /// Whether `name` is a continuous state (some variable is its derivative).
+    pub fn is_state(&self, name: &str) -> bool {
+        self.variables
+            .iter()
+            .any(|v| v.derivative.as_deref() == Some(name))
+    }
+
+    /// The state derivatives, in file order (= the state vector's order).
+    pub fn derivatives(&self) -> impl Iterator<Item = &Variable> {
+        self.variables.iter().filter(|v| v.derivative.is_some())
+    }
+
+    /// FMI 2.0.5 InitialUnknowns (section 2.2.8): outputs with initial
+    /// approx or calculated, calculated parameters, and the continuous
+    /// states and state derivatives with initial approx or calculated.
+    pub fn is_initial_unknown(&self, v: &Variable) -> bool {
+        let calculated = matches!(v.initial.as_deref(), Some("approx" | "calculated"));
+        let state_or_derivative = v.derivative.is_some() || self.is_state(&v.name);
+        (calculated && (v.causality == "output" || state_or_derivative))
+            || v.causality == "calculatedParameter"
     }
 
     /// The variable named `name`.
@@ -365,14 +430,6 @@ impl Interface {
     }
 }
 
-/// FMI 2.0 InitialUnknowns: outputs with initial approx or calculated, and
-/// calculated parameters (no state derivatives: a CS FMU without
-/// `<Derivatives>`).
-pub fn is_initial_unknown(v: &Variable) -> bool {
-    let calculated = matches!(v.initial.as_deref(), Some("approx" | "calculated"));
-    (v.causality == "output" && calculated) || v.causality == "calculatedParameter"
-}
-
 /// Knowns in Initialization Mode: inputs and variables with initial exact.
 fn is_initial_known(v: &Variable) -> bool {
     v.causality == "input" || v.initial.as_deref() == Some("exact")
@@ -388,9 +445,15 @@ fn is_initial_known(v: &Variable) -> bool {
 /// arrayIndices = "[" unsignedInteger { "," unsignedInteger } "]"
 /// ```
 ///
-/// e.g. `wire_temperature`, `level[2].branches`. (The standard also allows
-/// upper case, `der(...)` and quoted names; this interface uses none.)
+/// e.g. `wire_temperature`, `level[2].branches`, and `der(` name `)` for a
+/// state derivative. (The standard also allows upper case and quoted
+/// names; this interface uses neither.)
 fn check_name(name: &str) -> Result<(), String> {
+    // A state derivative: `der(` name `)`, as the standard's grammar has it.
+    let name = match name.strip_prefix("der(") {
+        Some(inner) => inner.strip_suffix(')').unwrap_or("("),
+        None => name,
+    };
     let legal = name.split('.').all(|part| {
         let (base, indices) = match part.split_once('[') {
             Some((base, rest)) => (base, Some(rest)),

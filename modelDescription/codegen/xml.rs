@@ -1,6 +1,7 @@
-//! modelDescription.xml (FMI 2.0, Co-Simulation) from the validated interface.
+//! modelDescription.xml (FMI 2.0, Model Exchange and Co-Simulation) from the
+//! validated interface.
 
-use super::spec::{format_real, is_initial_unknown, Interface, Unit, Variable};
+use super::spec::{format_real, Interface, Unit, Variable};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::io;
@@ -28,9 +29,10 @@ pub fn model_description(spec: &Interface, guid: &str, version: &str) -> io::Res
             format!("sma-actuator {version} build.rs (quick-xml)"),
         ),
         ("variableNamingConvention", "structured".into()),
-        ("numberOfEventIndicators", "0".into()),
+        ("numberOfEventIndicators", m.event_indicators.to_string()),
     ];
     element(&mut w, "fmiModelDescription", &root, |w| {
+        model_exchange(w, spec)?;
         co_simulation(w, spec)?;
         unit_definitions(w, &spec.units)?;
         log_categories(w, spec)?;
@@ -79,6 +81,22 @@ fn co_simulation(w: &mut W, spec: &Interface) -> io::Result<()> {
         flag("providesDirectionalDerivative", true),
     ];
     empty(w, "CoSimulation", &attrs)
+}
+
+/// The Model Exchange flags: the same binary, the same capabilities.
+fn model_exchange(w: &mut W, spec: &Interface) -> io::Result<()> {
+    let flag = |name, on: bool| (name, on.to_string());
+    let attrs: Attrs = vec![
+        ("modelIdentifier", spec.model.model_identifier.clone()),
+        flag("needsExecutionTool", false),
+        flag("completedIntegratorStepNotNeeded", false),
+        flag("canBeInstantiatedOnlyOncePerProcess", false),
+        flag("canNotUseMemoryManagementFunctions", true),
+        flag("canGetAndSetFMUstate", true),
+        flag("canSerializeFMUstate", true),
+        flag("providesDirectionalDerivative", true),
+    ];
+    empty(w, "ModelExchange", &attrs)
 }
 
 fn unit_definitions(w: &mut W, units: &[Unit]) -> io::Result<()> {
@@ -149,13 +167,13 @@ fn model_variables(w: &mut W, spec: &Interface) -> io::Result<()> {
             // The index is what ModelStructure refers to: say it.
             let comment = format!(" index {}: {} ", i + 1, v.name);
             w.write_event(Event::Comment(quick_xml::events::BytesText::new(&comment)))?;
-            scalar_variable(w, v)?;
+            scalar_variable(w, spec, v)?;
         }
         Ok(())
     })
 }
 
-fn scalar_variable(w: &mut W, v: &Variable) -> io::Result<()> {
+fn scalar_variable(w: &mut W, spec: &Interface, v: &Variable) -> io::Result<()> {
     let mut attrs: Attrs = vec![
         ("name", v.name.clone()),
         ("valueReference", v.vr.to_string()),
@@ -176,6 +194,12 @@ fn scalar_variable(w: &mut W, v: &Variable) -> io::Result<()> {
     if let Some(s) = v.start_text() {
         typed.push(("start", s));
     }
+    if let Some(state) = &v.derivative {
+        typed.push(("derivative", spec.index_of(state).to_string()));
+    }
+    if let Some(n) = v.nominal {
+        typed.push(("nominal", format_real(n)));
+    }
     element(w, "ScalarVariable", &attrs, |w| {
         empty(w, &v.type_name, &typed)
     })
@@ -189,8 +213,14 @@ fn model_structure(w: &mut W, spec: &Interface) -> io::Result<()> {
             }
             Ok(())
         })?;
+        element(w, "Derivatives", &vec![], |w| {
+            for v in spec.derivatives() {
+                unknown(w, spec, v, v.depends_on.as_deref())?;
+            }
+            Ok(())
+        })?;
         element(w, "InitialUnknowns", &vec![], |w| {
-            for v in spec.variables.iter().filter(|v| is_initial_unknown(v)) {
+            for v in spec.variables.iter().filter(|v| spec.is_initial_unknown(v)) {
                 unknown(w, spec, v, v.initial_depends_on.as_deref())?;
             }
             Ok(())

@@ -1,4 +1,5 @@
-//! The 34 FMI 2.0 Co-Simulation functions, with the exact names and
+//! The FMI 2.0 functions (the 34 of Co-Simulation, the 10 of Model
+//! Exchange), with the exact names and
 //! signatures of fmi2Functions.h. Pure glue: each runs inside
 //! `catch_unwind` (a panic becomes fmi2Fatal and a log message, never an
 //! unwind into the importer), resolves its component through the registry
@@ -488,6 +489,117 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     guard(c, Call::GetStringStatus, |i| {
         out(value, "value")?;
         i.string_status(s)
+    })
+}
+
+// ------------------------------------------------------- model exchange
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    guard(c, Call::SetTime, |i| i.set_time(time))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    guard(c, Call::SetContinuousStates, |i| {
+        i.set_continuous_states(slice(x, nx, "x[]")?)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDerivatives(
+    c: fmi2Component,
+    derivatives: *mut fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    guard(c, Call::GetDerivatives, |i| {
+        i.get_derivatives(slice_mut(derivatives, nx, "derivatives[]")?)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    eventIndicators: *mut fmi2Real,
+    ni: size_t,
+) -> fmi2Status {
+    guard(c, Call::GetEventIndicators, |i| {
+        i.get_event_indicators(slice_mut(eventIndicators, ni, "eventIndicators[]")?)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: fmi2Component,
+    x: *mut fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    guard(c, Call::GetContinuousStates, |i| {
+        i.get_continuous_states(slice_mut(x, nx, "x[]")?)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: size_t,
+) -> fmi2Status {
+    guard(c, Call::GetNominalsOfContinuousStates, |i| {
+        i.get_nominals(slice_mut(x_nominal, nx, "x_nominal[]")?)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    guard(c, Call::EnterEventMode, |i| i.enter_event_mode())
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    eventInfo: *mut fmi2EventInfo,
+) -> fmi2Status {
+    guard(c, Call::NewDiscreteStates, |i| {
+        let info = out(eventInfo, "fmi2eventInfo")?;
+        let e = i.new_discrete_states()?;
+        *info = fmi2EventInfo {
+            newDiscreteStatesNeeded: e.new_discrete_states_needed.into(),
+            terminateSimulation: e.terminate_simulation.into(),
+            nominalsOfContinuousStatesChanged: e.nominals_changed.into(),
+            valuesOfContinuousStatesChanged: e.values_of_continuous_states_changed.into(),
+            nextEventTimeDefined: e.next_event_time_defined.into(),
+            nextEventTime: e.next_event_time,
+        };
+        Ok(())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    guard(c, Call::EnterContinuousTimeMode, |i| {
+        i.enter_continuous_time_mode()
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    guard(c, Call::CompletedIntegratorStep, |i| {
+        let enter = out(enterEventMode, "enterEventMode")?;
+        let terminate = out(terminateSimulation, "terminateSimulation")?;
+        let (e, t) = i.completed_integrator_step()?;
+        *enter = e.into();
+        *terminate = t.into();
+        Ok(())
     })
 }
 

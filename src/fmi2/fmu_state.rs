@@ -145,7 +145,11 @@ pub fn deserialize(bytes: &[u8]) -> Outcome<Simulation> {
 fn consistent(sim: &Simulation) -> bool {
     match sim.mode {
         Mode::Instantiated | Mode::InitializationMode => sim.actuator.is_none(),
-        Mode::StepComplete | Mode::StepFailed | Mode::Terminated => sim.actuator.is_some(),
+        Mode::StepComplete | Mode::StepFailed => sim.actuator.is_some() && sim.exchange.is_none(),
+        Mode::EventMode | Mode::ContinuousTimeMode => {
+            sim.actuator.is_some() && sim.exchange.is_some()
+        }
+        Mode::Terminated => sim.actuator.is_some(),
         Mode::Error => true,
         Mode::StepInProgress | Mode::StepCanceled | Mode::Fatal => false,
     }

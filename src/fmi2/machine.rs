@@ -3,11 +3,12 @@
 //! (FMI 2.0.4, section 4.2.4, the table of allowed calls): one bit-mask per
 //! function, checked in one place ([`Instance::run`](super::instance::Instance::run)).
 //!
-//! Model Exchange, when it comes, adds its states (EventMode,
+//! Model Exchange (FMI 2.0, section 3.2.3) adds its states (EventMode,
 //! ContinuousTimeMode) as further bits of [`Mode`] and its functions as
 //! further [`Call`]s; a function both interfaces have keeps one mask that
 //! covers the states of both, as in the Reference FMUs, so instances of
-//! either kind are checked by the same table.
+//! either kind are checked by the same table. A function of one interface
+//! only ([`Call::interface`]) is refused on an instance of the other.
 
 use serde::{Deserialize, Serialize};
 
@@ -25,6 +26,10 @@ pub enum Mode {
     Terminated = 1 << 6,
     Error = 1 << 7,
     Fatal = 1 << 8,
+    /// Model Exchange: discrete equations active (FMI 2.0, section 3.2.3).
+    EventMode = 1 << 9,
+    /// Model Exchange: the importer integrates, relations are frozen.
+    ContinuousTimeMode = 1 << 10,
 }
 
 impl Mode {
@@ -42,14 +47,16 @@ const SF: u16 = Mode::StepFailed.bit();
 const SCAN: u16 = Mode::StepCanceled.bit();
 const T: u16 = Mode::Terminated.bit();
 const E: u16 = Mode::Error.bit();
+const EM: u16 = Mode::EventMode.bit();
+const CTM: u16 = Mode::ContinuousTimeMode.bit();
 
 /// Every state with an instance except the two where nothing may be done.
-const ANY_BUT_BUSY: u16 = I | INIT | SC | SF | SCAN | T | E;
+const ANY_BUT_BUSY: u16 = I | INIT | SC | SF | SCAN | T | E | EM | CTM;
 /// Where values may be read (in StepCanceled, StepFailed and Error only for
 /// debugging, says the standard).
-const READABLE: u16 = INIT | SC | SF | SCAN | T | E;
-/// Where values may be written.
-const WRITABLE: u16 = I | INIT | SC;
+const READABLE: u16 = INIT | SC | SF | SCAN | T | E | EM | CTM;
+/// Where values may be written (Real inputs also in Continuous-Time Mode).
+const WRITABLE: u16 = I | INIT | SC | EM;
 
 /// The FMI functions that take an instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -85,6 +92,24 @@ pub enum Call {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+}
+
+/// Which interface a function belongs to: a function of the other one
+/// is refused whatever the state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
 }
 
 impl Call {
@@ -98,16 +123,52 @@ impl Call {
             SerializedFMUstateSize | SerializeFMUstate | DeSerializeFMUstate => ANY_BUT_BUSY,
             SetupExperiment | EnterInitializationMode => I,
             ExitInitializationMode => INIT,
-            Terminate => SC | SF,
+            Terminate => SC | SF | EM | CTM,
             GetReal | GetInteger | GetBoolean | GetString => READABLE,
             GetDirectionalDerivative => READABLE,
-            SetReal | SetInteger | SetBoolean | SetString => WRITABLE,
+            SetReal => WRITABLE | CTM,
+            SetInteger | SetBoolean | SetString => WRITABLE,
             SetRealInputDerivatives => WRITABLE,
             GetRealOutputDerivatives => SC | SF | SCAN | T | E,
             DoStep => SC,
             CancelStep => SIP,
             GetStatus | GetRealStatus | GetIntegerStatus => SC | SIP | SF | T,
             GetBooleanStatus | GetStringStatus => SC | SIP | SF | T,
+            SetTime => EM | CTM,
+            SetContinuousStates => CTM,
+            GetDerivatives => EM | CTM | T | E,
+            GetEventIndicators | GetContinuousStates => INIT | EM | CTM | T | E,
+            GetNominalsOfContinuousStates => I | EM | CTM | T | E,
+            EnterEventMode => EM | CTM,
+            NewDiscreteStates | EnterContinuousTimeMode => EM,
+            CompletedIntegratorStep => CTM,
+        }
+    }
+
+    /// The interface the function belongs to; `None`: both.
+    pub const fn interface(self) -> Option<Interface> {
+        use Call::*;
+        match self {
+            SetRealInputDerivatives
+            | GetRealOutputDerivatives
+            | DoStep
+            | CancelStep
+            | GetStatus
+            | GetRealStatus
+            | GetIntegerStatus
+            | GetBooleanStatus
+            | GetStringStatus => Some(Interface::CoSimulation),
+            SetTime
+            | SetContinuousStates
+            | GetDerivatives
+            | GetEventIndicators
+            | GetContinuousStates
+            | GetNominalsOfContinuousStates
+            | EnterEventMode
+            | NewDiscreteStates
+            | EnterContinuousTimeMode
+            | CompletedIntegratorStep => Some(Interface::ModelExchange),
+            _ => None,
         }
     }
 
@@ -135,6 +196,8 @@ pub fn mode_names(mask: u16) -> String {
         Terminated,
         Error,
         Fatal,
+        EventMode,
+        ContinuousTimeMode,
     ];
     let names: Vec<String> = all
         .iter()
@@ -160,9 +223,20 @@ mod tests {
         assert!(!Call::Terminate.allowed_in(Mode::Instantiated));
         assert!(!Call::Reset.allowed_in(Mode::Fatal));
         assert_eq!(Call::DoStep.name(), "fmi2DoStep");
+        assert!(Call::SetContinuousStates.allowed_in(Mode::ContinuousTimeMode));
+        assert!(!Call::SetContinuousStates.allowed_in(Mode::EventMode));
+        assert!(Call::NewDiscreteStates.allowed_in(Mode::EventMode));
+        assert!(!Call::NewDiscreteStates.allowed_in(Mode::ContinuousTimeMode));
+        assert!(Call::SetReal.allowed_in(Mode::ContinuousTimeMode));
+        assert!(!Call::SetInteger.allowed_in(Mode::ContinuousTimeMode));
+        assert!(Call::GetNominalsOfContinuousStates.allowed_in(Mode::Instantiated));
+        assert!(!Call::GetDerivatives.allowed_in(Mode::InitializationMode));
+        assert_eq!(Call::DoStep.interface(), Some(Interface::CoSimulation));
+        assert_eq!(Call::SetTime.interface(), Some(Interface::ModelExchange));
+        assert_eq!(Call::GetReal.interface(), None);
         assert_eq!(
             mode_names(Call::Terminate.allowed()),
-            "StepComplete, StepFailed"
+            "StepComplete, StepFailed, EventMode, ContinuousTimeMode"
         );
     }
 }

@@ -2,7 +2,7 @@
 //! actuator, with the rules for reading and writing variables. This is what
 //! an FMU state saves; it knows nothing of C, loggers or call masks.
 
-use super::machine::Mode;
+use super::machine::{Interface, Mode};
 use super::outcome::{Failure, Outcome};
 use super::settings::Settings;
 use super::variables::{binding, Binding, Input, Var};
@@ -11,6 +11,10 @@ use crate::solver::SolverConfig;
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use std::cmp::Ordering;
+
+mod exchange;
+
+pub use exchange::Exchange;
 
 /// The largest |derivative| fmi2SetRealInputDerivatives accepts, in SI
 /// units per second (V/s, K/s, N/s). Far beyond anything physical for this
@@ -40,6 +44,9 @@ pub struct Simulation {
     pub actuator: Option<Actuator>,
     /// |voltage| is above `max_voltage` and the warning has been given.
     pub over_voltage: bool,
+    /// Model Exchange instances only (left out of a Co-Simulation state).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exchange: Option<Exchange>,
 }
 
 /// The model quantities at one instant, computed once per get call.
@@ -68,6 +75,7 @@ impl Simulation {
             time: 0.0,
             actuator: None,
             over_voltage: false,
+            exchange: None,
         };
         for var in Var::ALL {
             if let Some(start) = var.start_value() {
@@ -75,6 +83,15 @@ impl Simulation {
             }
         }
         sim.settings.tolerance_set = false;
+        sim
+    }
+
+    /// [`Self::start`] for an instance of `interface`.
+    pub fn start_as(interface: Interface) -> Self {
+        let mut sim = Self::start();
+        if interface == Interface::ModelExchange {
+            sim.exchange = Some(Exchange::default());
+        }
         sim
     }
 
@@ -124,6 +141,10 @@ impl Simulation {
             Binding::Local(value) => {
                 let v = self.values(values)?;
                 value(&v.outputs, &v.energy)
+            }
+            Binding::Derivative(row) => {
+                let dx = self.view()?.derivatives();
+                dx.map_err(|e| Failure::discard(e.to_string()))?[row]
             }
             Binding::Branch | Binding::Count(_) => unreachable!("Integer variables"),
         })
@@ -263,12 +284,22 @@ impl Simulation {
         Ok(())
     }
 
-    /// Hands the inputs and their derivatives to the model, if it exists.
+    /// Hands the inputs and their derivatives to the model, if it exists
+    /// (in Continuous-Time Mode with the branch frozen).
     pub fn apply_inputs(&mut self) -> Outcome {
         let (inputs, rates) = (self.inputs, self.rates);
-        if let Some(a) = &mut self.actuator {
-            a.set_input_track(inputs, rates)
-                .map_err(|e| Failure::error(e.to_string()))?;
+        let frozen = self.mode == Mode::ContinuousTimeMode;
+        let Some(a) = &mut self.actuator else {
+            return Ok(());
+        };
+        if frozen {
+            return a.set_inputs_frozen(inputs, rates).map_err(Failure::error);
+        }
+        let before = a.inputs();
+        a.set_input_track(inputs, rates)
+            .map_err(|e| Failure::error(e.to_string()))?;
+        if a.inputs() != before {
+            self.inputs_changed_at_event(inputs.load_force != before.load_force);
         }
         Ok(())
     }
@@ -358,9 +389,13 @@ impl Simulation {
         Ok(())
     }
 
-    /// fmi2ExitInitializationMode: the model from the values set so far.
+    /// fmi2ExitInitializationMode: the model from the values set so far
+    /// (Model Exchange: with the relations of the initial event).
     pub fn exit_initialization(&mut self) -> Outcome {
         self.actuator = Some(self.build()?);
+        if self.is_model_exchange() {
+            self.freeze_relations()?;
+        }
         Ok(())
     }
 

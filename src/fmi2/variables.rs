@@ -90,6 +90,8 @@ pub(crate) enum Binding {
     Local(fn(&Outputs, &crate::physics::EnergyBalance) -> f64),
     /// A Real parameter.
     Parameter(fn(&mut Settings) -> &mut f64),
+    /// A state derivative: its row of the state vector (Model Exchange).
+    Derivative(usize),
     /// An Integer parameter (a count: `branches`, `hierarchy_levels`,
     /// `level[k].branches`); negative values are rejected when set, the
     /// rest is checked at fmi2ExitInitializationMode.
@@ -143,6 +145,10 @@ pub(crate) fn binding(var: Var) -> Binding {
         Var::MartensiteFinishEffective => Local(|o, _| o.martensite_finish_effective),
         Var::ElectricalEnergy => Local(|_, e| e.electrical),
         Var::ConvectiveEnergy => Local(|_, e| e.convective),
+        Var::DerWireTemperature => Binding::Derivative(0),
+        Var::DerStress => Binding::Derivative(1),
+        Var::DerElectricalEnergy => Binding::Derivative(2),
+        Var::DerConvectiveEnergy => Binding::Derivative(3),
         Var::PennationAngle => Parameter(|s| &mut s.params.pennation_angle),
         Var::MaxRecoverableStrain => Parameter(|s| &mut s.params.max_recoverable_strain),
         Var::WireDiameter => Parameter(|s| &mut s.params.wire_diameter),

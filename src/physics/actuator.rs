@@ -8,6 +8,8 @@ use super::params::{ParameterError, Parameters};
 use crate::solver::{Outcome, Radau5, SolverConfig, SolverError, Stats};
 use serde::{Deserialize, Serialize};
 
+pub mod exchange;
+
 /// Branch switches allowed in one `advance_to` call; more means chattering.
 const MAX_SWITCHES: u32 = 10_000;
 
@@ -308,20 +310,29 @@ impl Actuator {
                     if switches > MAX_SWITCHES {
                         return Err(ModelError::Chattering { t: self.time });
                     }
-                    let before = self.model.kinetics;
-                    self.reselect(Some(index))?;
-                    if self.model.kinetics.branch != before.branch {
-                        self.switches += 1;
-                        self.last_switch = Some(Switch {
-                            time: self.time,
-                            branch: self.model.kinetics.branch,
-                            outputs: self.outputs(),
-                        });
-                        self.solver.restart();
-                    }
+                    self.switch_at(index)?;
                 }
             }
         }
+    }
+
+    /// At a zero of switching function `index`: re-selects the branch and,
+    /// if it changed, counts and records the switch and restarts the solver.
+    /// Returns whether the branch changed.
+    fn switch_at(&mut self, index: usize) -> Result<bool, ModelError> {
+        let before = self.model.kinetics;
+        self.reselect(Some(index))?;
+        let changed = self.model.kinetics.branch != before.branch;
+        if changed {
+            self.switches += 1;
+            self.last_switch = Some(Switch {
+                time: self.time,
+                branch: self.model.kinetics.branch,
+                outputs: self.outputs(),
+            });
+            self.solver.restart();
+        }
+        Ok(changed)
     }
 
     /// The outputs now.

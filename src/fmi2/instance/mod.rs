@@ -16,10 +16,13 @@
 //!   logStatusWarning; its effect stands and the state does not change.
 
 mod cosim;
+mod model_exchange;
+
+pub use model_exchange::EventInfo;
 
 use super::fmu_state;
 use super::logger::{Category, Logger};
-use super::machine::{mode_names, Call, Mode};
+use super::machine::{mode_names, Call, Interface, Mode};
 use super::outcome::{Failure, Outcome};
 use super::registry::{try_lock, Registry};
 use super::simulation::Simulation;
@@ -62,7 +65,7 @@ pub struct Request<'a> {
 impl Instance {
     /// fmi2Instantiate: `None` (after logging why, where there is a logger)
     /// for missing callbacks or logger, an empty name, a GUID that is not
-    /// ours, or Model Exchange.
+    /// ours, or an fmuType that is neither Co-Simulation nor Model Exchange.
     pub fn instantiate(r: &Request) -> Option<Instance> {
         let name = r
             .name
@@ -85,7 +88,7 @@ impl Instance {
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             logger,
             resource_location: resource_location.unwrap_or_default(),
-            sim: Simulation::start(),
+            sim: Simulation::start_as(interface_of(r.fmu_type)),
             warnings: Vec::new(),
         };
         instance.event(&format!("fmi2Instantiate: instance `{name}` created"));
@@ -146,6 +149,15 @@ impl Instance {
         self.sim.mode
     }
 
+    /// The interface the instance was instantiated for.
+    pub fn interface(&self) -> Interface {
+        if self.sim.is_model_exchange() {
+            Interface::ModelExchange
+        } else {
+            Interface::CoSimulation
+        }
+    }
+
     /// Runs `op` as `call`: checks the state, logs a failure and moves the
     /// state machine as the failure requires. Returns the call's status.
     pub fn run<F>(&mut self, call: Call, op: F) -> fmi2Status
@@ -154,7 +166,12 @@ impl Instance {
     {
         let mode = self.sim.mode;
         self.warnings.clear();
-        let result = if call.allowed_in(mode) {
+        let interface = self.interface();
+        let result = if call.interface().is_some_and(|k| k != interface) {
+            Err(Failure::error(format!(
+                "not a function of {interface:?}: this instance was instantiated for {interface:?}"
+            )))
+        } else if call.allowed_in(mode) {
             op(self)
         } else {
             Err(Failure::error(format!(
@@ -239,7 +256,10 @@ impl Instance {
         self.sim.exit_initialization()?;
         let warning = self.sim.voltage_warning();
         self.warn(warning);
-        self.sim.mode = Mode::StepComplete;
+        self.sim.mode = match self.interface() {
+            Interface::CoSimulation => Mode::StepComplete,
+            Interface::ModelExchange => Mode::EventMode,
+        };
         self.event(&format!(
             "fmi2ExitInitializationMode: ready at t = {} s",
             self.sim.time
@@ -257,7 +277,7 @@ impl Instance {
     /// fmi2Reset: every variable back to its start value; the logging
     /// settings and the instance name are kept.
     pub fn reset(&mut self) -> Outcome {
-        self.sim = Simulation::start();
+        self.sim = Simulation::start_as(self.interface());
         self.event("fmi2Reset: back to the start values");
         Ok(())
     }
@@ -329,8 +349,16 @@ impl Instance {
     }
 
     /// fmi2SetFMUstate: also restores the state machine's state at saving.
+    /// A state of the other interface is refused.
     pub fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Outcome {
-        self.sim = fmu_state::with(state, |saved| saved.clone())?;
+        let saved = fmu_state::with(state, |saved| saved.clone())?;
+        if saved.is_model_exchange() != self.sim.is_model_exchange() {
+            return Err(Failure::error(format!(
+                "the FMU state was saved by an instance of the other interface (this one is {:?})",
+                self.interface()
+            )));
+        }
+        self.sim = saved;
         Ok(())
     }
 
@@ -382,13 +410,22 @@ fn check_request(r: &Request, name: &str) -> Result<(), String> {
         }
         _ => {}
     }
-    if r.fmu_type != fmi2CoSimulation {
+    if r.fmu_type != fmi2CoSimulation && r.fmu_type != fmi2ModelExchange {
         return Err(format!(
-            "fmuType {} is not supported: this FMU implements Co-Simulation only (fmi2CoSimulation = 1)",
+            "fmuType {} is not supported: fmi2ModelExchange = 0 or fmi2CoSimulation = 1",
             r.fmu_type
         ));
     }
     Ok(())
+}
+
+/// The interface of a checked fmuType.
+fn interface_of(fmu_type: fmi2Type) -> Interface {
+    if fmu_type == fmi2ModelExchange {
+        Interface::ModelExchange
+    } else {
+        Interface::CoSimulation
+    }
 }
 
 /// The guard on every value returned with fmi2OK (fmi2GetReal,

@@ -1,0 +1,141 @@
+//! The actuator as a Model Exchange importer sees it: the continuous state
+//! in SI units, its time derivatives (the right-hand side the Radau solver
+//! integrates in Co-Simulation), the two switching functions as event
+//! indicators, and the branch switch at a crossing the importer located —
+//! the same event handling as [`Actuator::advance_to`], so both interfaces
+//! share one model.
+
+use super::{check_inputs, Actuator, ModelError, NoEquilibrium};
+use crate::physics::model::{slot, state, InputTrack, Inputs, STRESS_SCALE};
+use crate::solver::{OdeSystem, MAX_EVENTS};
+
+/// Number of continuous states: [T (K), σ (Pa), E_el (J), E_conv (J)].
+pub const STATES: usize = 4;
+
+/// Number of event indicators: the switching functions of the reverse and
+/// the forward transformation (start, finish and reversal of each; see
+/// `Model::switching`).
+pub const INDICATORS: usize = 2;
+
+/// Fixed nominal magnitudes of the states (K, Pa, J, J): an importer's
+/// absolute tolerance is nominal × rtol.
+pub const NOMINALS: [f64; STATES] = [300.0, 1e8, 1.0, 1.0];
+
+impl Actuator {
+    /// The continuous state [T (K), σ (Pa), E_el (J), E_conv (J)].
+    pub fn continuous_states(&self) -> [f64; STATES] {
+        let s = &self.state;
+        [
+            s[slot::TEMPERATURE],
+            s[slot::STRESS] * STRESS_SCALE,
+            s[slot::ELECTRICAL_ENERGY],
+            s[slot::CONVECTIVE_ENERGY],
+        ]
+    }
+
+    /// Sets the continuous state (the importer's): every component finite,
+    /// T > 0. The kinetic branch stays as it is (frozen between events).
+    pub fn set_continuous_states(&mut self, x: &[f64; STATES]) -> Result<(), String> {
+        const NAMES: [&str; STATES] = [
+            "wire_temperature",
+            "stress",
+            "electrical_energy",
+            "convective_energy",
+        ];
+        if let Some((name, v)) = NAMES.iter().zip(x).find(|(_, v)| !v.is_finite()) {
+            return Err(format!("state `{name}` must be finite, got {v}"));
+        }
+        if !(x[0] > 0.0) {
+            return Err(format!(
+                "state `wire_temperature` must be above 0 K, got {} K",
+                x[0]
+            ));
+        }
+        let y = state(x[0], x[1] / STRESS_SCALE, x[2], x[3]);
+        if self.model.point(self.time, &y).is_err() {
+            return Err(format!(
+                "no mechanical equilibrium at T = {} K, stress = {} Pa: the state is outside                  the model's domain (the geometry cannot carry that stress); the state is not set",
+                x[0], x[1]
+            ));
+        }
+        self.state = y;
+        Ok(())
+    }
+
+    /// Sets the model time (s since the start; finite); refused (the time
+    /// unchanged) if the inputs at `t` leave the current state without an
+    /// equilibrium.
+    pub fn set_time(&mut self, t: f64) -> Result<(), String> {
+        if self.model.point(t, &self.state).is_err() {
+            return Err(format!(
+                "no mechanical equilibrium at t = {t} s with the current state and inputs"
+            ));
+        }
+        self.time = t;
+        Ok(())
+    }
+
+    /// dx/dt at the current time and state on the current branch: the
+    /// solver's right-hand side in SI units (K/s, Pa/s, W, W). The closure
+    /// (ξ, Δx, ε from T, σ) is solved here; without an equilibrium the state
+    /// is outside the model's domain.
+    pub fn derivatives(&self) -> Result<[f64; STATES], ModelError> {
+        let t = self.time;
+        let p = self
+            .model
+            .point(t, &self.state)
+            .map_err(|NoEquilibrium| ModelError::NoEquilibrium { t })?;
+        let temp = self.state[slot::TEMPERATURE];
+        let loss = self
+            .model
+            .wire
+            .convective_loss(temp, p.inputs.ambient_temperature);
+        Ok([p.t_dot, p.sigma_dot, p.power, loss])
+    }
+
+    /// The switching functions at the current time and state, on the
+    /// current branch: the ones whose zeros the Radau solver locates.
+    pub fn event_indicators(&self) -> Result<[f64; INDICATORS], ModelError> {
+        let t = self.time;
+        let mut g = [0.0; MAX_EVENTS];
+        self.model.events(t, &self.state, &mut g);
+        let z = [g[0], g[1]];
+        if z.iter().any(|v| v.is_nan()) {
+            return Err(ModelError::NoEquilibrium { t });
+        }
+        Ok(z)
+    }
+
+    /// The event handling of [`Actuator::advance_to`] at a zero crossing of
+    /// indicator `index` that the importer located: the branch is re-selected
+    /// as after a solver event. Returns whether the branch changed.
+    pub fn cross(&mut self, index: usize) -> Result<bool, ModelError> {
+        self.switch_at(index)
+    }
+
+    /// Sets the inputs in Continuous-Time Mode: the branch stays frozen and
+    /// the state does not jump, so a load change (taken up by an elastic
+    /// jump of the stress) is refused here; it belongs in Event Mode.
+    pub fn set_inputs_frozen(&mut self, value: Inputs, rate: Inputs) -> Result<(), String> {
+        check_inputs(&value, &rate).map_err(|e| e.to_string())?;
+        let old = self.model.inputs;
+        let new = InputTrack {
+            t_ref: self.time,
+            value,
+            rate,
+        };
+        if new.at(self.time) == old.at(self.time) && new.rate == old.rate {
+            return Ok(());
+        }
+        let old_load = old.at(self.time).load_force;
+        if value.load_force != old_load {
+            return Err(format!(
+                "load_force {} N -> {} N in Continuous-Time Mode: a load step makes the stress \
+                 state jump, so set it in Event Mode (after fmi2EnterEventMode)",
+                old_load, value.load_force
+            ));
+        }
+        self.model.inputs = new;
+        Ok(())
+    }
+}
