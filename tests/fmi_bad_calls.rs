@@ -24,9 +24,9 @@ fn instantiate_rejects_wrong_guid_type_and_name() {
         m[0].contains("fmi2Instantiate: fmuGUID {00000000-0000-0000-0000-000000000000} is not"),
         "{m:?}"
     );
-    let mut me = Options::co_simulation("x", GUID);
-    me.fmu_type = fmi2ModelExchange;
-    assert!(rejected(me)[0].contains("Co-Simulation only"));
+    let mut other = Options::co_simulation("x", GUID);
+    other.fmu_type = 2;
+    assert!(rejected(other)[0].contains("fmuType 2 is not supported"));
     let mut empty = Options::co_simulation("", GUID);
     assert!(rejected(empty.clone())[0].contains("instance name is NULL or empty"));
     empty.name = None;

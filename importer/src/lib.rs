@@ -1,6 +1,7 @@
-//! A small safe FMI 2.0 Co-Simulation importer over `libloading`: loads an
-//! FMU binary (`.so`), resolves all 34 functions, and drives instances as an
-//! importer would, collecting the FMU's log messages for inspection. Used by
+//! A small safe FMI 2.0 importer over `libloading`: loads an FMU binary
+//! (`.so`), resolves all 34 Co-Simulation functions and the 10 of Model
+//! Exchange (if the binary has them), and drives instances as an importer
+//! would, collecting the FMU's log messages for inspection. Used by
 //! the `sma-actuator` CLI (`simulate --fmu`) and the FMU's integration
 //! tests; it knows nothing of the FMU it loads (its C types are its own,
 //! [`types`]).
@@ -18,6 +19,8 @@
 #![allow(non_upper_case_globals)]
 
 pub mod types;
+
+pub use model_exchange::{EventInfo, ModelExchangeFunctions};
 
 use libc::{c_char, c_void, size_t};
 use libloading::Library;
@@ -65,17 +68,16 @@ fn answer<T>(status: fmi2Status, value: impl FnOnce() -> T) -> Answer<T> {
 }
 
 macro_rules! functions {
-    ($($name:ident: fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        /// The FMI 2.0 functions of a loaded binary, as raw pointers (for
-        /// calls the safe wrappers do not cover, e.g. with NULL arguments).
+    ($(#[$doc:meta])* $table:ident { $($name:ident: fn($($arg:ty),*) $(-> $ret:ty)?;)* }) => {
+        $(#[$doc])*
         #[allow(non_snake_case)]
-        pub struct Functions {
+        pub struct $table {
             $(pub $name: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
         }
 
-        impl Functions {
+        impl $table {
             /// Resolves every function; a missing one is an error naming it.
-            unsafe fn resolve(lib: &Library) -> Result<Self, libloading::Error> {
+            pub(crate) unsafe fn resolve(lib: &Library) -> Result<Self, libloading::Error> {
                 Ok(Self {
                     $($name: *lib.get(concat!(stringify!($name), "\0").as_bytes())?,)*
                 })
@@ -86,7 +88,14 @@ macro_rules! functions {
 
 type Vr = fmi2ValueReference;
 
+// After `functions!`, which it uses.
+mod model_exchange;
+
 functions! {
+    /// The FMI 2.0 functions of a loaded binary (the common and the
+    /// Co-Simulation ones), as raw pointers (for calls the safe wrappers do
+    /// not cover, e.g. with NULL arguments).
+    Functions {
     fmi2GetTypesPlatform: fn() -> *const c_char;
     fmi2GetVersion: fn() -> *const c_char;
     fmi2SetDebugLogging: fn(fmi2Component, fmi2Boolean, size_t, *const fmi2String) -> fmi2Status;
@@ -125,6 +134,7 @@ functions! {
     fmi2GetIntegerStatus: fn(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status;
     fmi2GetBooleanStatus: fn(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status;
     fmi2GetStringStatus: fn(fmi2Component, fmi2StatusKind, *mut fmi2String) -> fmi2Status;
+    }
 }
 
 /// One message the FMU sent to the logger.
@@ -203,6 +213,8 @@ fn logger() -> fmi2CallbackLogger {
 /// A loaded FMU binary.
 pub struct Fmu {
     functions: Functions,
+    /// The Model Exchange functions, if the binary has them all.
+    me: Option<ModelExchangeFunctions>,
     _library: Library,
 }
 
@@ -222,6 +234,14 @@ pub struct Options<'a> {
 }
 
 impl<'a> Options<'a> {
+    /// A Model Exchange instance with a logger, debug logging off.
+    pub fn model_exchange(name: &'a str, guid: &'a str) -> Self {
+        Self {
+            fmu_type: fmi2ModelExchange,
+            ..Self::co_simulation(name, guid)
+        }
+    }
+
     /// A Co-Simulation instance with a logger, debug logging off.
     pub fn co_simulation(name: &'a str, guid: &'a str) -> Self {
         Self {
@@ -246,7 +266,8 @@ fn c_ptr(s: &Option<CString>) -> *const c_char {
 }
 
 impl Fmu {
-    /// Loads the binary at `path` and resolves all 34 functions.
+    /// Loads the binary at `path` and resolves all 34 functions of
+    /// Co-Simulation and, if present, the 10 of Model Exchange.
     ///
     /// Loading runs the library's initialisers: `path` must be an FMI 2.0
     /// binary that is trusted like any other code.
@@ -255,8 +276,10 @@ impl Fmu {
         unsafe {
             let library = Library::new(path)?;
             let functions = Functions::resolve(&library)?;
+            let me = ModelExchangeFunctions::resolve(&library).ok();
             Ok(Self {
                 functions,
+                me,
                 _library: library,
             })
         }

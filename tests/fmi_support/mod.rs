@@ -139,3 +139,27 @@ pub fn run(i: &mut Instance, t0: f64, h: f64, n: usize, volts: f64) -> Vec<Vec<u
     }
     rows
 }
+
+/// A fresh Model Exchange instance, debug logging off.
+pub fn me_instance(name: &str) -> Instance<'static> {
+    let options = fmi2_importer::Options::model_exchange(name, GUID);
+    fmu().instantiate_with(&options).expect("instantiate ME")
+}
+
+/// A Model Exchange instance in Continuous-Time Mode at t = 0 (Table 1),
+/// through the initial event iteration.
+pub fn me_continuous(name: &str) -> Instance<'static> {
+    let mut i = me_instance(name);
+    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(
+        i.exit_initialization_mode(),
+        Status::Ok,
+        "{:?}",
+        i.messages()
+    );
+    let info = i.new_discrete_states().expect("initial event");
+    assert!(!info.new_discrete_states_needed);
+    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
+    i
+}
