@@ -1,0 +1,281 @@
+//! Model Exchange rules of FMI 2.0 (chapter 3) this FMU relies on, one test
+//! each, and the bad calls: wrong state, wrong nx or ni, NaN states, states
+//! outside the model's domain. Every bad call gets fmi2Error or fmi2Discard
+//! with a message, never a crash.
+
+mod fmi_support;
+
+use fmi2_importer::{Instance, Status};
+use fmi_support::*;
+use sma_actuator::fmi2::variables::vr;
+
+const NX: usize = 4;
+const NZ: usize = 2;
+
+fn status_of<T>(a: Result<T, Status>) -> Status {
+    a.err().unwrap_or(Status::Ok)
+}
+
+#[test]
+fn the_state_machine_of_model_exchange() {
+    let i = me_instance("machine");
+    // Instantiated: nominals yes, derivatives and states no.
+    assert_eq!(i.get_nominals(NX), Ok(vec![300.0, 1e8, 1.0, 1.0]));
+    assert_eq!(status_of(i.get_derivatives(NX)), Status::Error);
+    assert_last(&i, Status::Error, &["fmi2GetDerivatives", "Instantiated"]);
+    let mut i = me_instance("machine");
+    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    // Initialization Mode: states and indicators readable, not settable.
+    assert_eq!(i.get_continuous_states(NX).unwrap()[0], 298.15);
+    assert!(i.get_event_indicators(NZ).is_ok());
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    // Exit initialization enters Event Mode.
+    assert_eq!(
+        i.set_continuous_states(&[300.0, 3e7, 0.0, 0.0]),
+        Status::Error
+    );
+    assert_last(&i, Status::Error, &["fmi2SetContinuousStates", "EventMode"]);
+}
+
+#[test]
+fn calls_of_the_wrong_state_or_interface_are_errors() {
+    let mut i = me_continuous("wrong");
+    assert_eq!(status_of(i.new_discrete_states()), Status::Error);
+    assert_last(
+        &i,
+        Status::Error,
+        &["fmi2NewDiscreteStates", "ContinuousTimeMode"],
+    );
+    let mut i = me_continuous("wrong");
+    assert_eq!(i.do_step(0.0, 0.1, false), Status::Error);
+    assert_last(
+        &i,
+        Status::Error,
+        &["fmi2DoStep", "not a function of ModelExchange"],
+    );
+    let mut cs = ready("cs");
+    assert_eq!(cs.set_time(1.0), Status::Error);
+    assert_last(
+        &cs,
+        Status::Error,
+        &["fmi2SetTime", "not a function of CoSimulation"],
+    );
+    let t = terminated("cs-terminated");
+    // Allowed in Terminated by the mask, but not a CS function.
+    assert_eq!(status_of(t.get_derivatives(NX)), Status::Error);
+    assert_last(&t, Status::Error, &["fmi2GetDerivatives", "CoSimulation"]);
+}
+
+#[test]
+fn wrong_nx_or_ni_is_an_error() {
+    let i = me_continuous("n");
+    assert_eq!(status_of(i.get_derivatives(3)), Status::Error);
+    assert_last(&i, Status::Error, &["nx = 3", "4 continuous states"]);
+    let i = me_continuous("n");
+    assert_eq!(status_of(i.get_event_indicators(1)), Status::Error);
+    assert_last(&i, Status::Error, &["ni = 1", "2 event indicators"]);
+    let mut i = me_continuous("n");
+    assert_eq!(i.set_continuous_states(&[300.0; 5]), Status::Error);
+    assert_last(&i, Status::Error, &["nx = 5"]);
+    let i = me_continuous("n");
+    assert_eq!(status_of(i.get_continuous_states(0)), Status::Error);
+}
+
+#[test]
+fn nan_states_are_an_error_and_states_outside_the_domain_a_discard() {
+    let mut i = me_continuous("nan");
+    let x = i.get_continuous_states(NX).unwrap();
+    assert_eq!(
+        i.set_continuous_states(&[f64::NAN, x[1], 0.0, 0.0]),
+        Status::Error
+    );
+    assert_last(&i, Status::Error, &["must be finite"]);
+    let mut i = me_continuous("domain");
+    let x = i.get_continuous_states(NX).unwrap();
+    assert_eq!(
+        i.set_continuous_states(&[-5.0, x[1], 0.0, 0.0]),
+        Status::Discard
+    );
+    assert_last(&i, Status::Discard, &["above 0 K"]);
+    // A stress the bipennate geometry cannot carry.
+    assert_eq!(
+        i.set_continuous_states(&[300.0, 1e15, 0.0, 0.0]),
+        Status::Discard
+    );
+    assert_last(
+        &i,
+        Status::Discard,
+        &["no mechanical equilibrium", "not set"],
+    );
+    // Nothing was set: the instance goes on from the old state.
+    assert_eq!(i.get_continuous_states(NX).unwrap(), x);
+    assert!(i.get_derivatives(NX).is_ok());
+    assert_eq!(i.set_time(f64::INFINITY), Status::Error);
+    assert_last(&i, Status::Error, &["time must be finite"]);
+}
+
+#[test]
+fn a_load_step_belongs_in_event_mode() {
+    let mut i = me_continuous("load");
+    assert_eq!(i.set_real(&[vr::LOAD_FORCE], &[5.0]), Status::Error);
+    assert_last(&i, Status::Error, &["Continuous-Time Mode", "Event Mode"]);
+    let mut i = me_continuous("load");
+    let before = i.get_continuous_states(NX).unwrap();
+    assert_eq!(i.enter_event_mode(), Status::Ok);
+    assert_eq!(i.set_real(&[vr::LOAD_FORCE], &[5.0]), Status::Ok);
+    let info = i.new_discrete_states().unwrap();
+    assert!(info.values_of_continuous_states_changed);
+    let after = i.get_continuous_states(NX).unwrap();
+    assert!(after[1] > before[1], "the stress jumps up with the load");
+    // Voltage and ambient temperature may change in Continuous-Time Mode.
+    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
+    assert_eq!(
+        i.set_real(&[vr::VOLTAGE, vr::AMBIENT_TEMPERATURE], &[3.0, 300.0]),
+        Status::Ok
+    );
+}
+
+/// A state where the reverse start indicator z0 = min(phi, phi_dot) is
+/// exactly 0 while heating (phi = 0 at A_s'): bisects T over floats to the
+/// crossing, then the stress over floats (phi falls as sigma rises) at a
+/// few temperatures just above it, until z0 == 0.0 exactly.
+fn exact_zero(i: &mut Instance, x: &[f64]) -> Option<[f64; NX]> {
+    let mut z = |t: f64, sigma: f64| {
+        assert_eq!(i.set_continuous_states(&[t, sigma, x[2], x[3]]), Status::Ok);
+        i.get_event_indicators(NZ).unwrap()[0]
+    };
+    let bisect = |f: &mut dyn FnMut(f64) -> f64, mut lo: f64, mut hi: f64| {
+        // f(lo) < 0 < f(hi) or the reverse; stops at adjacent floats.
+        let sign_lo = f(lo) < 0.0;
+        loop {
+            let mid = 0.5 * (lo + hi);
+            if mid == lo || mid == hi {
+                return None;
+            }
+            match f(mid) {
+                v if v == 0.0 => return Some(mid),
+                v if (v < 0.0) == sign_lo => lo = mid,
+                _ => hi = mid,
+            }
+        }
+    };
+    let sigma = x[1];
+    let t_cross = match bisect(&mut |t| z(t, sigma), 300.0, 400.0) {
+        Some(t) => return Some([t, sigma, x[2], x[3]]),
+        None => {
+            let mut t = 300.0;
+            let mut hi = 400.0;
+            while hi - t > 1e-9 {
+                let mid = 0.5 * (t + hi);
+                if z(mid, sigma) < 0.0 {
+                    t = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            hi
+        }
+    };
+    let mut t = t_cross;
+    for _ in 0..50 {
+        t = f64::from_bits(t.to_bits() + 1);
+        if let Some(s) = bisect(&mut |s| z(t, s), sigma, sigma + 1e3) {
+            return Some([t, s, x[2], x[3]]);
+        }
+    }
+    None
+}
+
+fn branch(i: &Instance) -> i32 {
+    i.get_integer(&[vr::TRANSFORMATION_BRANCH]).unwrap()[0]
+}
+
+#[test]
+fn an_importer_stopping_exactly_at_zero_from_below_has_not_crossed() {
+    let mut i = me_continuous("zero");
+    assert_eq!(i.enter_event_mode(), Status::Ok);
+    assert_eq!(i.set_real(&[vr::VOLTAGE], &[7.0]), Status::Ok);
+    i.new_discrete_states().unwrap();
+    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
+    let x = i.get_continuous_states(NX).unwrap();
+    let x0 = exact_zero(&mut i, &x).expect("a state where z0 is exactly 0");
+    // z0 = 0 coming from z0 < 0: still in the domain z <= 0, no event.
+    assert_eq!(i.set_continuous_states(&x0), Status::Ok);
+    assert_eq!(i.get_event_indicators(NZ).unwrap()[0], 0.0);
+    assert_eq!(i.completed_integrator_step(true), Ok((false, false)));
+    assert_eq!(i.enter_event_mode(), Status::Ok);
+    i.new_discrete_states().unwrap();
+    assert_eq!(branch(&i), 0, "z = 0 from below is not a crossing");
+    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
+    // Past zero, z0 > 0: the crossing, the reverse transformation starts.
+    let above = [x0[0] + 1e-6, x0[1], x0[2], x0[3]];
+    assert_eq!(i.set_continuous_states(&above), Status::Ok);
+    assert!(i.get_event_indicators(NZ).unwrap()[0] > 0.0);
+    let xi = i.get_real(&[vr::MARTENSITE_FRACTION]).unwrap()[0];
+    assert_eq!(i.enter_event_mode(), Status::Ok);
+    i.new_discrete_states().unwrap();
+    assert_eq!(branch(&i), 1);
+    // The memory value keeps xi continuous across the switch.
+    assert_eq!(i.get_real(&[vr::MARTENSITE_FRACTION]).unwrap()[0], xi);
+}
+
+#[test]
+fn relations_are_frozen_in_continuous_time_mode() {
+    let mut i = me_continuous("frozen");
+    assert_eq!(i.enter_event_mode(), Status::Ok);
+    assert_eq!(i.set_real(&[vr::VOLTAGE], &[7.0]), Status::Ok);
+    i.new_discrete_states().unwrap();
+    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
+    let x = i.get_continuous_states(NX).unwrap();
+    // Far inside the reverse band, but no event yet: xi stays frozen at 1
+    // and the branch at none, whatever the importer's trial states.
+    assert_eq!(
+        i.set_continuous_states(&[360.0, x[1], x[2], x[3]]),
+        Status::Ok
+    );
+    assert!(i.get_event_indicators(NZ).unwrap()[0] > 0.0);
+    assert_eq!(i.get_real(&[vr::MARTENSITE_FRACTION]).unwrap()[0], 1.0);
+    assert_eq!(branch(&i), 0);
+    // Back below A_s' before any event: no crossing is left over.
+    assert_eq!(i.set_continuous_states(&x), Status::Ok);
+    assert_eq!(i.enter_event_mode(), Status::Ok);
+    i.new_discrete_states().unwrap();
+    assert_eq!(branch(&i), 0);
+}
+
+#[test]
+fn fmu_states_save_restore_and_serialize_in_model_exchange() {
+    let mut i = me_continuous("state");
+    let saved = i.get_fmu_state().unwrap();
+    let x0 = i.get_continuous_states(NX).unwrap();
+    assert_eq!(i.set_time(1.0), Status::Ok);
+    assert_eq!(
+        i.set_continuous_states(&[320.0, x0[1], 1.0, 0.5]),
+        Status::Ok
+    );
+    let bytes = i.serialize_fmu_state(&saved).unwrap();
+    let copy = i.deserialize_fmu_state(&bytes).unwrap();
+    assert_eq!(i.set_fmu_state(&copy), Status::Ok);
+    assert_eq!(i.get_continuous_states(NX).unwrap(), x0);
+    assert_eq!(i.get_real(&[vr::TIME]).unwrap(), vec![0.0]);
+    // Still in Continuous-Time Mode, as saved.
+    assert_eq!(i.set_continuous_states(&x0), Status::Ok);
+    // A Co-Simulation state does not fit a Model Exchange instance.
+    let mut cs = ready("cs");
+    let cs_state = cs.get_fmu_state().unwrap();
+    assert_eq!(i.set_fmu_state(&cs_state), Status::Error);
+    assert_last(&i, Status::Error, &["other interface"]);
+    assert_eq!(cs.free_fmu_state(cs_state), Status::Ok);
+}
+
+#[test]
+fn reset_keeps_the_interface() {
+    let mut i = me_continuous("reset");
+    assert_eq!(i.reset(), Status::Ok);
+    assert_eq!(i.get_nominals(NX).unwrap().len(), NX);
+    assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert!(i.new_discrete_states().is_ok(), "back in Event Mode");
+}
