@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Checks that an FMU binary (.so) is portable and exports only the FMI API:
 #
-#   1. its dynamic symbol table defines exactly the 34 fmi2* functions of
-#      FMI 2.0 (fmi2Functions.h), global, and nothing else: no Rust-mangled
+#   1. its dynamic symbol table defines exactly the 44 fmi2* functions of
+#      FMI 2.0 (fmi2Functions.h; Co-Simulation and Model Exchange), global, and nothing else: no Rust-mangled
 #      symbol (_ZN..., _R...) and no other global function or object;
 #   2. it needs no GLIBC_x.y symbol version newer than the glibc of the
 #      machine running this script (the build machine, in CI);
@@ -38,8 +38,8 @@ for tool in nm objdump readelf; do
     fi
 done
 
-# The 34 functions of fmi2Functions.h for Co-Simulation: the common ones
-# and those of Co-Simulation (the FMU is Co-Simulation only).
+# The 44 functions of fmi2Functions.h: the common ones and those of
+# Co-Simulation and of Model Exchange (the FMU has both interfaces).
 expected_exports="fmi2CancelStep
 fmi2DeSerializeFMUstate
 fmi2DoStep
@@ -73,7 +73,18 @@ fmi2SetReal
 fmi2SetRealInputDerivatives
 fmi2SetString
 fmi2SetupExperiment
-fmi2Terminate"
+fmi2Terminate
+fmi2SetTime
+fmi2SetContinuousStates
+fmi2GetDerivatives
+fmi2GetEventIndicators
+fmi2GetContinuousStates
+fmi2GetNominalsOfContinuousStates
+fmi2EnterEventMode
+fmi2NewDiscreteStates
+fmi2EnterContinuousTimeMode
+fmi2CompletedIntegratorStep"
+n_expected=$(printf '%s\n' "$expected_exports" | grep -c .)
 
 allowed_needed='^(libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|ld-linux[-a-z0-9_.]*\.so\.[0-9]+)$'
 
@@ -121,7 +132,7 @@ n_exported=$(printf '%s\n' "$exported" | grep -c . || true)
 missing=$(comm -23 <(printf '%s\n' "$expected_exports" | sort) <(printf '%s\n' "$exported_functions"))
 extra=$(comm -13 <(printf '%s\n' "$expected_exports" | sort) <(printf '%s\n' "$exported"))
 if [ -z "$missing" ]; then
-    pass "exports all 34 fmi2* functions (defined, global, in .text)"
+    pass "exports all $n_expected fmi2* functions (defined, global, in .text)"
 else
     fail "fmi2* functions not exported as defined global functions:"
     list "$missing"

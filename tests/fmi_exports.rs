@@ -1,5 +1,5 @@
 //! The portable-binary check (scripts/check-binary.sh) on the cdylib that
-//! `cargo test` built: exactly the 34 fmi2* functions exported, no glibc
+//! `cargo test` built: exactly the 44 fmi2* functions exported (CS and ME), no glibc
 //! symbol newer than this machine's, NEEDED only libc/libm/libgcc_s/ld-linux.
 //!
 //! The script needs binutils (nm, objdump, readelf); without them the tests
@@ -54,8 +54,8 @@ fn the_fmu_binary_is_portable_and_exports_only_the_fmi_api() {
     println!("{report}");
     assert!(out.status.success(), "{report}");
     for part in [
-        "ok:   exports all 34 fmi2* functions",
-        "ok:   exports nothing else: 34 global symbols",
+        "ok:   exports all 44 fmi2* functions",
+        "ok:   exports nothing else: 44 global symbols",
         "ok:   no Rust-mangled",
         "not newer than this machine's glibc",
         "ok:   NEEDED only among",

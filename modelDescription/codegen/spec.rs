@@ -31,7 +31,9 @@ pub struct Model {
     pub author: String,
     pub license: String,
     /// numberOfEventIndicators: the switching functions of the physics
-    /// (Model Exchange; the Rust side checks it against the model).
+    /// (Model Exchange; the Rust side checks it against the model); 0 if
+    /// left out.
+    #[serde(default)]
     pub event_indicators: u32,
 }
 

@@ -6,6 +6,7 @@ use super::machine::{Interface, Mode};
 use super::outcome::{Failure, Outcome};
 use super::settings::Settings;
 use super::variables::{binding, Binding, Input, Var};
+use crate::physics::actuator::exchange::INDICATORS;
 use crate::physics::{Actuator, Branch, EnergyBalance, Inputs, Outputs, Parameters, KELVIN_OFFSET};
 use crate::solver::SolverConfig;
 use serde::{Deserialize, Serialize};
@@ -13,8 +14,6 @@ use std::borrow::Cow;
 use std::cmp::Ordering;
 
 mod exchange;
-
-pub use exchange::Exchange;
 
 /// The largest |derivative| fmi2SetRealInputDerivatives accepts, in SI
 /// units per second (V/s, K/s, N/s). Far beyond anything physical for this
@@ -47,6 +46,19 @@ pub struct Simulation {
     /// Model Exchange instances only (left out of a Co-Simulation state).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub exchange: Option<Exchange>,
+}
+
+/// What only a Model Exchange instance has.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Exchange {
+    /// z_i > 0 at the last event (or at the end of initialization).
+    pub relations: [bool; INDICATORS],
+    /// The first indicator whose relation had changed at
+    /// fmi2EnterEventMode: the crossing fmi2NewDiscreteStates handles.
+    pub pending: Option<usize>,
+    /// A load step in Event Mode moved the stress state (elastic jump):
+    /// reported as valuesOfContinuousStatesChanged.
+    pub states_changed: bool,
 }
 
 /// The model quantities at one instant, computed once per get call.

@@ -18,8 +18,6 @@
 mod cosim;
 mod model_exchange;
 
-pub use model_exchange::EventInfo;
-
 use super::fmu_state;
 use super::logger::{Category, Logger};
 use super::machine::{mode_names, Call, Interface, Mode};

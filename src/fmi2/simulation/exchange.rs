@@ -6,25 +6,11 @@
 //! current signs at fmi2EnterEventMode; fmi2NewDiscreteStates then makes
 //! the branch switch exactly as the Co-Simulation solver does at an event.
 
-use super::Simulation;
+use super::{Exchange, Simulation};
 use crate::fmi2::machine::Mode;
 use crate::fmi2::outcome::{Failure, Outcome};
 use crate::physics::actuator::exchange::{INDICATORS, NOMINALS, STATES};
 use crate::physics::{Actuator, Branch};
-use serde::{Deserialize, Serialize};
-
-/// What only a Model Exchange instance has.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Exchange {
-    /// z_i > 0 at the last event (or at the end of initialization).
-    pub relations: [bool; INDICATORS],
-    /// The first indicator whose relation had changed at
-    /// fmi2EnterEventMode: the crossing fmi2NewDiscreteStates handles.
-    pub pending: Option<usize>,
-    /// A load step in Event Mode moved the stress state (elastic jump):
-    /// reported as valuesOfContinuousStatesChanged.
-    pub states_changed: bool,
-}
 
 /// The result of fmi2NewDiscreteStates.
 #[derive(Clone, Copy, Debug, PartialEq)]
