@@ -462,8 +462,8 @@ fn derivative_orders_and_references() {
     );
     let i = ready("orders");
     assert_eq!(
-        i.directional_derivative(&[vr::STRESS], &[vr::STRESS], &[1.0]),
+        i.directional_derivative(&[vr::STRESS], &[vr::MUSCLE_FORCE], &[1.0]),
         Err(Status::Error)
     );
-    assert_last(&i, Status::Error, &["known `stress` is not an input"]);
+    assert_last(&i, Status::Error, &["known `muscle_force` is not an input"]);
 }

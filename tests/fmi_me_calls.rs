@@ -154,7 +154,7 @@ fn exact_zero(i: &mut Instance, x: &[f64]) -> Option<[f64; NX]> {
                 return None;
             }
             match f(mid) {
-                v if v == 0.0 => return Some(mid),
+                0.0 => return Some(mid),
                 v if (v < 0.0) == sign_lo => lo = mid,
                 _ => hi = mid,
             }
@@ -278,4 +278,65 @@ fn reset_keeps_the_interface() {
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
     assert!(i.new_discrete_states().is_ok(), "back in Event Mode");
+}
+
+#[test]
+fn directional_derivatives_of_the_derivatives_by_states_and_inputs() {
+    let mut i = me_continuous("jacobian");
+    assert_eq!(i.enter_event_mode(), Status::Ok);
+    assert_eq!(i.set_real(&[vr::VOLTAGE], &[7.0]), Status::Ok);
+    i.new_discrete_states().unwrap();
+    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
+    let x = i.get_continuous_states(NX).unwrap();
+    let ders = [
+        vr::DER_WIRE_TEMPERATURE,
+        vr::DER_STRESS,
+        vr::DER_ELECTRICAL_ENERGY,
+        vr::DER_CONVECTIVE_ENERGY,
+    ];
+    // Column d(dx)/dT against the importer's own difference quotient.
+    let column = i
+        .directional_derivative(&ders, &[vr::WIRE_TEMPERATURE], &[1.0])
+        .unwrap();
+    let h = 1e-3;
+    let mut at = |t: f64| {
+        assert_eq!(i.set_continuous_states(&[t, x[1], x[2], x[3]]), Status::Ok);
+        i.get_derivatives(NX).unwrap()
+    };
+    let (up, down) = (at(x[0] + h), at(x[0] - h));
+    for j in 0..NX {
+        let fd = (up[j] - down[j]) / (2.0 * h);
+        assert!(
+            (column[j] - fd).abs() <= 1e-5 * fd.abs().max(1e-12),
+            "row {j}: {} vs {fd}",
+            column[j]
+        );
+    }
+    assert_eq!(i.set_continuous_states(&x), Status::Ok);
+    // d(der(E_conv))/dT = h_T A_c > 0, d(der(E_conv))/dsigma = 0.
+    assert!(column[3] > 0.0);
+    let by_stress = i
+        .directional_derivative(&ders, &[vr::STRESS], &[1.0])
+        .unwrap();
+    assert_eq!(by_stress[3], 0.0);
+    // By the voltage: d(der(E_el))/dV = 2V/R, and d(power)/dV stays exact.
+    let by_v = i
+        .directional_derivative(
+            &[vr::DER_ELECTRICAL_ENERGY, vr::POWER],
+            &[vr::VOLTAGE],
+            &[1.0],
+        )
+        .unwrap();
+    let r = i.get_real(&[vr::RESISTANCE]).unwrap()[0];
+    assert!((by_v[0] - 14.0 / r).abs() < 1e-6 * by_v[0]);
+    assert_eq!(by_v[1], 14.0 / r);
+    // A parameter is no known.
+    assert!(i
+        .directional_derivative(&ders, &[vr::WIRE_LENGTH], &[1.0])
+        .is_err());
+    assert_last(
+        &i,
+        Status::Error,
+        &["neither an input nor a continuous state"],
+    );
 }

@@ -5,7 +5,7 @@
 use super::machine::{Interface, Mode};
 use super::outcome::{Failure, Outcome};
 use super::settings::Settings;
-use super::variables::{binding, Binding, Input, Var};
+use super::variables::{binding, Binding, Input, Var, STATES};
 use crate::physics::actuator::exchange::INDICATORS;
 use crate::physics::{Actuator, Branch, EnergyBalance, Inputs, Outputs, Parameters, KELVIN_OFFSET};
 use crate::solver::SolverConfig;
@@ -14,6 +14,7 @@ use std::borrow::Cow;
 use std::cmp::Ordering;
 
 mod exchange;
+mod partials;
 
 /// The largest |derivative| fmi2SetRealInputDerivatives accepts, in SI
 /// units per second (V/s, K/s, N/s). Far beyond anything physical for this
@@ -620,8 +621,15 @@ impl Simulation {
     }
 
     /// fmi2GetDirectionalDerivative: Σ_j ∂unknown_i/∂known_j · dv_j, with
-    /// the unknowns Real outputs and the knowns inputs.
+    /// the unknowns Real outputs and the knowns inputs (exact); with
+    /// continuous states among the knowns or state derivatives among the
+    /// unknowns, see `partials`.
     pub fn directional(&self, unknowns: &[Var], knowns: &[Var], dv: &[f64]) -> Outcome<Vec<f64>> {
+        let state = |k: &Var| STATES.iter().any(|s| s.0 == *k);
+        let derivative = |u: &Var| matches!(binding(*u), Binding::Derivative(_));
+        if knowns.iter().any(state) || unknowns.iter().any(derivative) {
+            return self.partials(unknowns, knowns, dv);
+        }
         let inputs = knowns.iter().map(|&k| match binding(k) {
             Binding::Input(i) => Ok(i),
             _ => Err(Failure::error(format!(

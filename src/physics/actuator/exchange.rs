@@ -139,3 +139,30 @@ impl Actuator {
         Ok(())
     }
 }
+
+impl Actuator {
+    /// The state derivatives and the outputs at the current time on the
+    /// current branch for the state `x` (SI, as [`Self::continuous_states`])
+    /// and the inputs `u`, nothing else changed: what a partial derivative
+    /// by a state or an input (at fixed states) perturbs.
+    pub fn evaluate_at(
+        &self,
+        x: &[f64; STATES],
+        u: Inputs,
+    ) -> Result<([f64; STATES], super::Outputs), ModelError> {
+        let mut a = self.clone();
+        a.state = state(x[0], x[1] / STRESS_SCALE, x[2], x[3]);
+        a.model.inputs = InputTrack {
+            t_ref: a.time,
+            value: u,
+            rate: self.model.inputs.rate,
+        };
+        let dx = a.derivatives()?;
+        let t = a.time;
+        let p = a
+            .model
+            .point(t, &a.state)
+            .map_err(|NoEquilibrium| ModelError::NoEquilibrium { t })?;
+        Ok((dx, a.outputs_of(&p)))
+    }
+}
