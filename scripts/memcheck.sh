@@ -78,4 +78,14 @@ echo "memcheck: $exe"
 status=0
 memcheck "$exe" --test-threads=1 || status=$?
 echo "memcheck: foreign pointers, valgrind exit $status"
+if [ "$status" -ne 0 ]; then
+    exit "$status"
+fi
+
+# Model Exchange life cycles: the ME state machine, bad calls, FMU states.
+exe=$(test_exe fmi_me_calls)
+echo "memcheck: $exe"
+status=0
+memcheck "$exe" --test-threads=1 || status=$?
+echo "memcheck: model exchange, valgrind exit $status"
 exit "$status"
