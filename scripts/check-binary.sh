@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Checks that an FMU binary (.so) is portable and exports only the FMI API:
 #
-#   1. its dynamic symbol table defines exactly the 44 fmi2* functions of
+#   1. its dynamic symbol table defines exactly the fmi2* functions of scripts/cross/fmi2-exports.txt, i.e.
 #      FMI 2.0 (fmi2Functions.h; Co-Simulation and Model Exchange), global, and nothing else: no Rust-mangled
 #      symbol (_ZN..., _R...) and no other global function or object;
 #   2. it needs no GLIBC_x.y symbol version newer than GLIBC_BASELINE if
@@ -42,52 +42,10 @@ for tool in nm objdump readelf; do
     fi
 done
 
-# The 44 functions of fmi2Functions.h: the common ones and those of
-# Co-Simulation and of Model Exchange (the FMU has both interfaces).
-expected_exports="fmi2CancelStep
-fmi2DeSerializeFMUstate
-fmi2DoStep
-fmi2EnterInitializationMode
-fmi2ExitInitializationMode
-fmi2FreeFMUstate
-fmi2FreeInstance
-fmi2GetBoolean
-fmi2GetBooleanStatus
-fmi2GetDirectionalDerivative
-fmi2GetFMUstate
-fmi2GetInteger
-fmi2GetIntegerStatus
-fmi2GetReal
-fmi2GetRealOutputDerivatives
-fmi2GetRealStatus
-fmi2GetStatus
-fmi2GetString
-fmi2GetStringStatus
-fmi2GetTypesPlatform
-fmi2GetVersion
-fmi2Instantiate
-fmi2Reset
-fmi2SerializeFMUstate
-fmi2SerializedFMUstateSize
-fmi2SetBoolean
-fmi2SetDebugLogging
-fmi2SetFMUstate
-fmi2SetInteger
-fmi2SetReal
-fmi2SetRealInputDerivatives
-fmi2SetString
-fmi2SetupExperiment
-fmi2Terminate
-fmi2SetTime
-fmi2SetContinuousStates
-fmi2GetDerivatives
-fmi2GetEventIndicators
-fmi2GetContinuousStates
-fmi2GetNominalsOfContinuousStates
-fmi2EnterEventMode
-fmi2NewDiscreteStates
-fmi2EnterContinuousTimeMode
-fmi2CompletedIntegratorStep"
+# The functions of fmi2Functions.h the FMU exports (the common ones, those of
+# Co-Simulation and of Model Exchange): one list, shared with the cross-build
+# checks and `sma-actuator package`.
+expected_exports=$(grep . "$(dirname "$0")/cross/fmi2-exports.txt")
 n_expected=$(printf '%s\n' "$expected_exports" | grep -c .)
 
 allowed_needed='^(libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|libpthread\.so\.0|libdl\.so\.2|librt\.so\.1|ld-linux[-a-z0-9_.]*\.so\.[0-9]+)$'

@@ -156,9 +156,11 @@ mod tests {
     }
 
     #[test]
-    fn the_list_has_the_34_cs_functions() {
-        assert!(FMI2_EXPORTS.lines().count() >= 34);
+    fn the_list_has_the_cs_and_me_functions() {
+        // 24 common + 10 CS-only + 10 ME-only functions of fmi2Functions.h.
+        assert_eq!(FMI2_EXPORTS.lines().count(), 44);
         assert!(FMI2_EXPORTS.lines().any(|l| l == "fmi2DoStep"));
+        assert!(FMI2_EXPORTS.lines().any(|l| l == "fmi2GetDerivatives"));
     }
 
     #[test]

@@ -104,7 +104,9 @@ impl Harness<'_> {
                 if rng.chance(0.7) {
                     fmi2CoSimulation
                 } else {
-                    rng.pick(&[fmi2ModelExchange, 2, -1, i32::MAX])
+                    // fmi2ModelExchange is a valid type since the FMU has ME; this
+                    // table models CS instances only (3 keeps the draw count).
+                    rng.pick(&[3, 2, -1, i32::MAX])
                 },
                 if rng.chance(0.6) {
                     guids[0]
