@@ -33,7 +33,9 @@ fn main() {
     let guid = guid_of(&interface);
     let version = std::env::var("CARGO_PKG_VERSION").expect("cargo sets it");
     let out = PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets it"));
-    let xml = xml::model_description(&interface, &guid, &version).expect("in-memory write");
+    let generated = generation_date_and_time();
+    let xml =
+        xml::model_description(&interface, &guid, &version, &generated).expect("in-memory write");
     write(&out.join("modelDescription.xml"), &xml);
     write(
         &out.join("variables.rs"),
@@ -42,6 +44,52 @@ fn main() {
     let parameters =
         physics::parameter_table(&interface).unwrap_or_else(|e| panic!("{SOURCE}: {e}"));
     write(&out.join("parameters.rs"), &parameters);
+}
+
+/// `generationDateAndTime`, reproducible: SOURCE_DATE_EPOCH when set (the
+/// reproducible-builds convention), else the commit time of HEAD, else a
+/// fixed date (a source tarball without git). Never the clock, so two
+/// builds of one commit give the same XML (and the same archive).
+fn generation_date_and_time() -> String {
+    // When this script last ran: a commit alone does not rerun it.
+    println!("cargo:rerun-if-env-changed=SOURCE_DATE_EPOCH");
+    const FALLBACK: i64 = 1_767_225_600; // 2026-01-01T00:00:00Z
+    let from_env = std::env::var("SOURCE_DATE_EPOCH").ok();
+    let secs = from_env
+        .and_then(|s| s.trim().parse::<i64>().ok())
+        .or_else(head_commit_time)
+        .unwrap_or(FALLBACK);
+    iso8601_utc(secs)
+}
+
+/// `git log -1 --format=%ct` in the package folder, if git and a commit exist.
+fn head_commit_time() -> Option<i64> {
+    let dir = std::env::var("CARGO_MANIFEST_DIR").ok()?;
+    let out = std::process::Command::new("git")
+        .args(["log", "-1", "--format=%ct"])
+        .current_dir(dir)
+        .output()
+        .ok()?;
+    let text = String::from_utf8(out.stdout).ok()?;
+    out.status.success().then_some(())?;
+    text.trim().parse().ok()
+}
+
+/// Seconds since 1970 as `YYYY-MM-DDThh:mm:ssZ` (xs:dateTime, UTC), by
+/// Hinnant's days-to-civil algorithm.
+fn iso8601_utc(secs: i64) -> String {
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    let (h, m, s) = (rem / 3600, rem / 60 % 60, rem % 60);
+    format!("{year:04}-{month:02}-{day:02}T{h:02}:{m:02}:{s:02}Z")
 }
 
 fn write(path: &std::path::Path, text: &str) {

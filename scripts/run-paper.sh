@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The main job: build the FMU and the CLI, package the FMU, and run the
 # paper's 7 V two-cycle protocol through the .fmu (loaded as an importer
-# loads it), printing the per-cycle table beside the paper's figures. Then
-# once more natively with the preset that uses the paper's measured resistance.
+# loads it), printing the per-cycle table beside the paper's figures: with
+# Table 1's parameters, then with the preset that uses the paper's measured
+# resistance. The preset runs natively too, and the two time series must be
+# bit-identical (the same physics behind both).
 #
 # Outputs: target/fmu/SmaBipennateActuator.fmu, out/*.csv, out/*.png.
 set -euo pipefail
@@ -23,6 +25,13 @@ echo "== Table 1 parameters, through the FMU ($fmu) =="
 "$bin" simulate --fmu "$fmu" --csv out/paper-table1-fmu.csv --plot out/paper-table1-fmu.png
 
 echo
-echo "== preset paper-measured-resistance (4.375 Ohm, no latent heat), native =="
+echo "== preset paper-measured-resistance (4.375 Ohm, no latent heat), through the FMU =="
+"$bin" simulate --fmu "$fmu" --preset paper-measured-resistance \
+    --csv out/paper-measured-resistance-fmu.csv --plot out/paper-measured-resistance-fmu.png
+
+echo
+echo "== the same preset natively (no FMU) =="
 "$bin" simulate --preset paper-measured-resistance \
     --csv out/paper-measured-resistance.csv --plot out/paper-measured-resistance.png
+cmp out/paper-measured-resistance.csv out/paper-measured-resistance-fmu.csv
+echo "native and FMU time series of the preset: bit-identical"

@@ -8,7 +8,22 @@ cd "$(dirname "$0")/.."
 target="${CARGO_TARGET_DIR:-target}"
 fmu=target/fmu/SmaBipennateActuator.fmu
 
-step() { printf '\n== %s ==\n' "$*"; }
+# Each step prints its wall time when the next starts (and the last, with
+# the total, at exit, also after a failure): what each part costs.
+step_name=""
+step_start=$SECONDS
+step_done() {
+    if [ -n "$step_name" ]; then
+        printf '== %s: %d s ==\n' "$step_name" $((SECONDS - step_start))
+    fi
+}
+step() {
+    step_done
+    step_name="$*"
+    step_start=$SECONDS
+    printf '\n== %s ==\n' "$*"
+}
+trap 'step_done; printf "== total: %d s ==\n" "$SECONDS"' EXIT
 
 step "cargo fmt --check"
 cargo fmt --all -- --check

@@ -315,7 +315,8 @@ def tornado(path, rho, title):
     names = [f[1] for f, r in zip(FACTORS, rho) if r is not None]
     vals = [r for r in rho if r is not None]
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.barh(names, vals, color=["C0" if v >= 0 else "C3" for v in vals])
+    # The native tornado's convention: positive red (C3), negative blue (C0).
+    ax.barh(names, vals, color=["C3" if v >= 0 else "C0" for v in vals])
     ax.axvline(0, color="k", lw=0.8)
     ax.set_xlim(-1, 1)
     ax.set_xlabel("Spearman rho with the peak muscle force")

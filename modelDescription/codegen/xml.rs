@@ -10,8 +10,13 @@ type W = Writer<Vec<u8>>;
 /// Attribute list with owned values; empty values are left out.
 type Attrs<'a> = Vec<(&'a str, String)>;
 
-/// Writes the whole document.
-pub fn model_description(spec: &Interface, guid: &str, version: &str) -> io::Result<String> {
+/// Writes the whole document; `generated` is `generationDateAndTime`.
+pub fn model_description(
+    spec: &Interface,
+    guid: &str,
+    version: &str,
+    generated: &str,
+) -> io::Result<String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     let m = &spec.model;
@@ -27,6 +32,7 @@ pub fn model_description(spec: &Interface, guid: &str, version: &str) -> io::Res
             "generationTool",
             format!("sma-actuator {version} build.rs (quick-xml)"),
         ),
+        ("generationDateAndTime", generated.into()),
         ("variableNamingConvention", "structured".into()),
         ("numberOfEventIndicators", "0".into()),
     ];

@@ -183,3 +183,85 @@ fn simulate_rejects_an_fmu_that_is_not_one() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("zip"));
 }
+
+/// Runs a command that must be refused: non-zero exit, a message holding
+/// every one of `needles`, and no Debug dump or NaN from deep inside.
+fn refused(args: &[&str], needles: &[&str]) {
+    let o = run(args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{args:?} was accepted");
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: `{n}` not in: {err}");
+    }
+    for leak in ["Protocol {", "{ ", "NaN", "panicked"] {
+        assert!(!err.contains(leak), "{args:?}: `{leak}` in: {err}");
+    }
+}
+
+#[test]
+fn unknown_parameter_is_named_with_the_valid_names() {
+    refused(
+        &["simulate", "--param", "wire_diam=0.5e-3"],
+        &[
+            "--param",
+            "`wire_diam`",
+            "wire_diameter",
+            "spring_stiffness",
+        ],
+    );
+}
+
+#[test]
+fn protocol_options_name_option_rule_and_value() {
+    refused(
+        &["simulate", "--output-step", "0"],
+        &["--output-step", "must be > 0", "got 0"],
+    );
+    refused(
+        &["simulate", "--cycles", "0"],
+        &["--cycles", "must be >= 1", "got 0"],
+    );
+    refused(
+        &["simulate", "--stop-time", "1", "--output-step", "2"],
+        &["--output-step", "--stop-time", "got 2"],
+    );
+}
+
+#[test]
+fn hierarchy_options_name_option_rule_and_value() {
+    refused(
+        &["hierarchy", "--upper-branches", "0"],
+        &["--upper-branches", "must be >= 1", "got 0"],
+    );
+    refused(
+        &["hierarchy", "--total-wire-length=-1"],
+        &["--total-wire-length", "must be > 0", "got -1"],
+    );
+    refused(
+        &["hierarchy", "--total-wire-length", "-1"],
+        &["--total-wire-length", "got -1"],
+    );
+    refused(
+        &["hierarchy", "--upper-angle-deg", "90"],
+        &["--upper-angle-deg", "between 0 and 90", "got 90"],
+    );
+}
+
+#[test]
+fn negative_voltage_needs_no_equals_sign() {
+    let dir = scratch("negative");
+    let (csv, png) = (dir.join("a.csv"), dir.join("a.png"));
+    let o = run(&[
+        "simulate",
+        "--voltage",
+        "-7",
+        "--stop-time",
+        "1",
+        "--csv",
+        s(&csv),
+        "--plot",
+        s(&png),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout(&o).contains("at -7 V"), "{}", stdout(&o));
+}

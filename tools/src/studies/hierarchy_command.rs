@@ -5,6 +5,7 @@
 use super::files::{number, write_csv};
 use super::hierarchy::{run_study, HierarchyRow, HierarchyStudy, PAPER_N1, PAPER_N5};
 use super::plots::{levels_plot, LevelCurve};
+use crate::options;
 use plotters::chart::SeriesLabelPosition;
 use sma_actuator::physics::params::MAX_LEVELS;
 use sma_actuator::physics::KELVIN_OFFSET;
@@ -20,13 +21,23 @@ pub struct HierarchyArgs {
     #[arg(long, default_value_t = MAX_LEVELS as u32, value_name = "N")]
     pub max_levels: u32,
     /// Active wire in series, the same at every N (m).
-    #[arg(long, default_value_t = 1.0, value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = 1.0,
+        value_name = "M",
+        allow_negative_numbers = true
+    )]
     pub total_wire_length: f64,
     /// n_1: wire branches of each level-1 actuator.
     #[arg(long, default_value_t = 12, value_name = "N")]
     pub level1_branches: u32,
     /// α_1: pennation angle of the wires (deg).
-    #[arg(long, default_value_t = 40.0, value_name = "DEG")]
+    #[arg(
+        long,
+        default_value_t = 40.0,
+        value_name = "DEG",
+        allow_negative_numbers = true
+    )]
     pub level1_angle_deg: f64,
     /// n_k of levels 2..=5: one value for all, or four comma-separated.
     #[arg(
@@ -41,17 +52,33 @@ pub struct HierarchyArgs {
         long,
         value_delimiter = ',',
         default_value = "40",
-        value_name = "DEG[,DEG..]"
+        value_name = "DEG[,DEG..]",
+        allow_negative_numbers = true
     )]
     pub upper_angle_deg: Vec<f64>,
     /// Supply voltage while a pulse is on, in V (the rest is the paper's protocol).
-    #[arg(long, default_value_t = 7.0, value_name = "V")]
+    #[arg(
+        long,
+        default_value_t = 7.0,
+        value_name = "V",
+        allow_negative_numbers = true
+    )]
     pub voltage: f64,
     /// Output step the peaks are sampled on (s).
-    #[arg(long, default_value_t = 0.01, value_name = "S")]
+    #[arg(
+        long,
+        default_value_t = 0.01,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub output_step: f64,
     /// Relative (and absolute) tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-8, value_name = "R")]
+    #[arg(
+        long,
+        default_value_t = 1e-8,
+        value_name = "R",
+        allow_negative_numbers = true
+    )]
     pub relative_tolerance: f64,
     /// Where to write the table.
     #[arg(long, default_value = "out/hierarchy.csv", value_name = "PATH")]
@@ -65,8 +92,12 @@ impl HierarchyArgs {
     /// The study these options describe.
     pub fn study(&self) -> Result<HierarchyStudy, String> {
         if !(1..=MAX_LEVELS as u32).contains(&self.max_levels) {
-            return Err(format!("--max-levels must lie in 1..={MAX_LEVELS}"));
+            return Err(format!(
+                "--max-levels must lie in 1..={MAX_LEVELS}, got {}",
+                self.max_levels
+            ));
         }
+        self.check()?;
         let branches = per_level("--upper-branches", &self.upper_branches)?;
         let angles = per_level("--upper-angle-deg", &self.upper_angle_deg)?;
         let mut study = HierarchyStudy {
@@ -78,6 +109,25 @@ impl HierarchyArgs {
             *slot = (branches[k], angles[k] * DEG);
         }
         Ok(study)
+    }
+
+    /// Refuses a bad option by name, rule and value, before a bad value
+    /// can reach the study as a NaN.
+    fn check(&self) -> Result<(), String> {
+        options::positive("--total-wire-length", self.total_wire_length)?;
+        options::at_least("--level1-branches", self.level1_branches, 1)?;
+        options::acute_deg("--level1-angle-deg", self.level1_angle_deg)?;
+        for &n in &self.upper_branches {
+            options::at_least("--upper-branches", n, 1)?;
+        }
+        for &a in &self.upper_angle_deg {
+            options::acute_deg("--upper-angle-deg", a)?;
+        }
+        options::finite("--voltage", self.voltage)?;
+        options::positive("--output-step", self.output_step)?;
+        let stop = Protocol::default().stop_time;
+        options::at_most("--output-step", self.output_step, "the run's end", stop)?;
+        options::positive("--relative-tolerance", self.relative_tolerance)
     }
 
     fn protocol(&self) -> Protocol {

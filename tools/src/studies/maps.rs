@@ -20,6 +20,8 @@ const CONTINUOUS_BINS: usize = 12;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Axis {
     pub label: &'static str,
+    /// An integer factor (n): its ticks are printed as integers.
+    pub integer: bool,
     pub lo: f64,
     pub hi: f64,
     pub bins: usize,
@@ -36,6 +38,7 @@ impl Axis {
         };
         Axis {
             label: AXIS_LABELS[index],
+            integer: f.integer,
             lo: f.show(lo),
             hi: f.show(hi),
             bins,
@@ -80,6 +83,9 @@ pub struct DesignMap {
     pub value_label: &'static str,
     /// Row-major (y outer, x inner) means.
     pub means: Vec<Option<f64>>,
+    /// Row-major: how many samples of any status fell in each cell, so
+    /// that a cell without a mean can say whether it had samples at all.
+    pub samples: Vec<u32>,
 }
 
 impl DesignMap {
@@ -87,11 +93,15 @@ impl DesignMap {
     pub fn of(samples: &[SweepSample], x: usize, y: usize) -> Self {
         let (x_axis, y_axis) = (Axis::of(x), Axis::of(y));
         let mut sums = vec![(0.0, 0u32); x_axis.bins * y_axis.bins];
-        for s in samples.iter().filter(|s| s.evaluation.status.is_ok()) {
+        let mut counts = vec![0u32; sums.len()];
+        for s in samples {
             let i = x_axis.cell(FACTORS[x].show(s.values[x]));
             let j = y_axis.cell(FACTORS[y].show(s.values[y]));
-            let cell = &mut sums[j * x_axis.bins + i];
-            *cell = (cell.0 + s.evaluation.peaks.force, cell.1 + 1);
+            let k = j * x_axis.bins + i;
+            counts[k] += 1;
+            if s.evaluation.status.is_ok() {
+                sums[k] = (sums[k].0 + s.evaluation.peaks.force, sums[k].1 + 1);
+            }
         }
         let means = sums
             .iter()
@@ -102,10 +112,12 @@ impl DesignMap {
             y_axis,
             value_label: "mean peak force [N]",
             means,
+            samples: counts,
         }
     }
 
-    /// Every cell as (x0, x1, y0, y1, mean).
+    /// Every cell as (x0, x1, y0, y1, mean); [`DesignMap::samples`] holds
+    /// the cells' sample counts in the same order.
     pub fn cells(&self) -> impl Iterator<Item = (f64, f64, f64, f64, Option<f64>)> + '_ {
         self.means.iter().enumerate().map(|(k, &m)| {
             let (i, j) = (k % self.x_axis.bins, k / self.x_axis.bins);

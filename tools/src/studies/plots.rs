@@ -206,15 +206,30 @@ fn draw_bar<'a>(
 }
 
 /// A binned design map (mean peak force per cell) as a heat map with a
-/// colour bar; empty cells stay light grey.
+/// colour bar; a cell without an ok sample stays light grey and says how
+/// many samples it had, and then the colour bar's foot says what grey means.
 pub fn heat_map(path: &Path, title: &str, map: &DesignMap) -> Result<(), String> {
     let (lo, hi) = map.value_range().unwrap_or((0.0, 1.0));
     canvas(path, (800, 600), title, |area| {
-        let (plot, bar) = area.split_horizontally(640);
+        let (plot, bar) = area.split_horizontally(620);
         draw_cells(&plot, map, (lo, hi))?;
         colour_bar(&bar, (lo, hi), map.value_label)?;
+        if map.means.iter().any(Option::is_none) {
+            empty_cell_key(&bar)?;
+        }
         Ok(())
     })
+}
+
+const EMPTY_CELL: RGBColor = RGBColor(230, 230, 230);
+
+/// An axis tick: integers for an integer factor (n), else as plotters does.
+fn tick(integer: bool, v: f64) -> String {
+    if integer {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1}")
+    }
 }
 
 fn draw_cells(
@@ -233,12 +248,21 @@ fn draw_cells(
         .disable_mesh()
         .x_desc(x.label)
         .y_desc(y.label)
+        .x_label_formatter(&|v| tick(x.integer, *v))
+        .y_label_formatter(&|v| tick(y.integer, *v))
         .label_style((FAMILY, 14))
         .axis_desc_style((FAMILY, 16))
         .draw()?;
     chart.draw_series(map.cells().map(|(x0, x1, y0, y1, value)| {
-        let colour = value.map_or(RGBColor(230, 230, 230), |v| viridis(unit(v, range)));
+        let colour = value.map_or(EMPTY_CELL, |v| viridis(unit(v, range)));
         Rectangle::new([(x0, y0), (x1, y1)], colour.filled())
+    }))?;
+    // In a grey cell, how many samples it had (all of them failed, or none).
+    let style = TextStyle::from((FAMILY, 12).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
+    let notes = map.cells().zip(&map.samples).filter(|(c, _)| c.4.is_none());
+    chart.draw_series(notes.map(|((x0, x1, y0, y1, _), &n)| {
+        let centre = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+        Text::new(format!("0/{n} ok"), centre, style.clone())
     }))?;
     Ok(())
 }
@@ -253,6 +277,7 @@ fn colour_bar(
         .margin_top(12)
         .margin_bottom(60)
         .margin_left(4)
+        .margin_right(12)
         .set_label_area_size(LabelAreaPosition::Right, 96)
         .build_cartesian_2d(0.0..1.0, lo..hi)?;
     chart
@@ -272,6 +297,17 @@ fn colour_bar(
             colour.filled(),
         )
     }))?;
+    Ok(())
+}
+
+/// Below the colour bar: a grey swatch and what it means.
+fn empty_cell_key(area: &Area) -> Result<(), Box<dyn std::error::Error>> {
+    let (_, h) = area.dim_in_pixel();
+    let y = h as i32 - 40;
+    area.draw(&Rectangle::new([(4, y), (22, y + 14)], EMPTY_CELL.filled()))?;
+    let style = TextStyle::from((FAMILY, 12).into_font());
+    area.draw(&Text::new("no ok sample", (28, y), style.clone()))?;
+    area.draw(&Text::new("(0/k: all k failed)", (28, y + 16), style))?;
     Ok(())
 }
 

@@ -1,7 +1,7 @@
 //! The parameter set of a run: a preset, then a file, then `--param`
 //! overrides, in that order, validated at the end.
 
-use sma_actuator::physics::params::PRESETS;
+use sma_actuator::physics::params::{ParameterSpec, PARAMETERS, PRESETS};
 use sma_actuator::physics::Parameters;
 use std::error::Error;
 use std::path::Path;
@@ -40,6 +40,9 @@ pub fn load(src: &Source) -> Result<Named, Box<dyn Error>> {
     }
     for o in src.overrides {
         let (key, value) = parse_override(o)?;
+        if ParameterSpec::named(key).is_none() {
+            return Err(unknown_parameter(o, key).into());
+        }
         params.set(key, value)?;
         name.push_str(&format!(", {key}={value}"));
     }
@@ -60,6 +63,16 @@ fn from_file(path: &Path) -> Result<Parameters, Box<dyn Error>> {
         _ => Err("the file name must end in .toml or .json".into()),
     };
     parsed.map_err(|e| format!("parameter file {}: {e}", path.display()).into())
+}
+
+/// The message for `--param` with a name the model does not declare: the
+/// name, and every name it does (as `--help` cannot list 50 of them).
+fn unknown_parameter(option: &str, key: &str) -> String {
+    let names: Vec<&str> = PARAMETERS.iter().map(|s| s.name).collect();
+    format!(
+        "--param `{option}`: no parameter is named `{key}`; the parameters are: {}",
+        names.join(", ")
+    )
 }
 
 /// Splits `name=value` and parses the value as a number.
@@ -104,7 +117,9 @@ mod tests {
         };
         assert!(bad("nope", "branches=3").contains("unknown preset"));
         assert!(bad("table1", "branches").contains("name=value"));
-        assert!(bad("table1", "bogus=1").contains("bogus"));
+        let unknown = bad("table1", "wire_diam=0.5e-3");
+        assert!(unknown.contains("`wire_diam`"), "{unknown}");
+        assert!(unknown.contains("wire_diameter, "), "{unknown}");
         assert!(bad("table1", "wire_diameter=-1").contains("wire_diameter"));
     }
 }

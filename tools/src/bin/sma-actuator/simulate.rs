@@ -5,6 +5,7 @@ use crate::plant::{self, Native, Plant};
 use crate::{csv_out, fmu_plant, panels, params, plot, table};
 use clap::Args;
 use sma_actuator::protocol::{Protocol, Sample, Summary};
+use sma_actuator_tools::options;
 use std::error::Error;
 use std::fs::{self, File};
 use std::io::{BufWriter, Write};
@@ -14,22 +15,47 @@ use std::path::{Path, PathBuf};
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     /// Supply voltage while a pulse is on [V].
-    #[arg(long, default_value_t = 7.0, value_name = "V")]
+    #[arg(
+        long,
+        default_value_t = 7.0,
+        value_name = "V",
+        allow_negative_numbers = true
+    )]
     pub voltage: f64,
     /// Length of each heating pulse [s].
-    #[arg(long, default_value_t = 10.0, value_name = "S")]
+    #[arg(
+        long,
+        default_value_t = 10.0,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub on_time: f64,
     /// Cooling time after each pulse [s].
-    #[arg(long, default_value_t = 15.0, value_name = "S")]
+    #[arg(
+        long,
+        default_value_t = 15.0,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub off_time: f64,
     /// Number of pulses.
     #[arg(long, default_value_t = 2, value_name = "N")]
     pub cycles: u32,
     /// End of the run [s].
-    #[arg(long, default_value_t = 50.0, value_name = "S")]
+    #[arg(
+        long,
+        default_value_t = 50.0,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub stop_time: f64,
     /// Output (communication) step [s]; the switch times are always added.
-    #[arg(long, default_value_t = 0.01, value_name = "S")]
+    #[arg(
+        long,
+        default_value_t = 0.01,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub output_step: f64,
     /// Named parameter set: table1 (default) or paper-measured-resistance.
     #[arg(long, value_name = "NAME", conflicts_with = "params")]
@@ -43,7 +69,12 @@ pub struct SimulateArgs {
     /// Relative tolerance of the integrator (also its absolute tolerance, as
     /// the FMU's relative_tolerance parameter).
     // The default is the FMU's start value, so that both runs agree.
-    #[arg(long, value_name = "R", default_value = "1e-8")]
+    #[arg(
+        long,
+        value_name = "R",
+        default_value = "1e-8",
+        allow_negative_numbers = true
+    )]
     pub relative_tolerance: f64,
     /// Where to write the time series.
     #[arg(long, value_name = "PATH", default_value = "out/simulate.csv")]
@@ -58,6 +89,24 @@ pub struct SimulateArgs {
 }
 
 impl SimulateArgs {
+    /// Refuses a bad option by name, rule and value (the protocol's own
+    /// check below stays as the model's guard).
+    fn check(&self) -> Result<(), String> {
+        options::finite("--voltage", self.voltage)?;
+        options::positive("--on-time", self.on_time)?;
+        options::non_negative("--off-time", self.off_time)?;
+        options::at_least("--cycles", self.cycles, 1)?;
+        options::positive("--stop-time", self.stop_time)?;
+        options::positive("--output-step", self.output_step)?;
+        options::at_most(
+            "--output-step",
+            self.output_step,
+            "--stop-time",
+            self.stop_time,
+        )?;
+        options::positive("--relative-tolerance", self.relative_tolerance)
+    }
+
     fn protocol(&self) -> Protocol {
         Protocol {
             voltage: self.voltage,
@@ -72,6 +121,7 @@ impl SimulateArgs {
 
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
+    args.check()?;
     let protocol = args.protocol();
     protocol.validate()?;
     let set = params::load(&params::Source {

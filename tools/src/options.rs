@@ -1,0 +1,74 @@
+//! Checks of the command line's numeric options, so that a bad value is
+//! refused with the option, the rule and the value it broke, before any
+//! model code sees it (the model's own checks know no option names).
+
+/// `value` must be finite.
+pub fn finite(option: &str, value: f64) -> Result<(), String> {
+    check(option, value.is_finite(), "must be finite", value)
+}
+
+/// `value` must be > 0 and finite.
+pub fn positive(option: &str, value: f64) -> Result<(), String> {
+    let ok = value > 0.0 && value.is_finite();
+    check(option, ok, "must be > 0 and finite", value)
+}
+
+/// `value` must be ≥ 0 and finite.
+pub fn non_negative(option: &str, value: f64) -> Result<(), String> {
+    let ok = value >= 0.0 && value.is_finite();
+    check(option, ok, "must be >= 0 and finite", value)
+}
+
+/// A count that must be at least `min`.
+pub fn at_least(option: &str, value: u32, min: u32) -> Result<(), String> {
+    check(option, value >= min, &format!("must be >= {min}"), value)
+}
+
+/// An angle in degrees strictly between 0 and 90 (a pennation angle).
+pub fn acute_deg(option: &str, value: f64) -> Result<(), String> {
+    let ok = value > 0.0 && value < 90.0;
+    check(
+        option,
+        ok,
+        "must lie strictly between 0 and 90 (degrees)",
+        value,
+    )
+}
+
+/// `value` must not exceed `limit`, the value of option `other`.
+pub fn at_most(option: &str, value: f64, other: &str, limit: f64) -> Result<(), String> {
+    let rule = format!("must be at most {other} ({limit})");
+    check(option, value <= limit, &rule, value)
+}
+
+fn check(option: &str, ok: bool, rule: &str, value: impl std::fmt::Display) -> Result<(), String> {
+    if ok {
+        Ok(())
+    } else {
+        Err(format!("{option} {rule}, got {value}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_name_option_rule_and_value() {
+        assert_eq!(
+            positive("--output-step", 0.0).unwrap_err(),
+            "--output-step must be > 0 and finite, got 0"
+        );
+        assert_eq!(
+            at_least("--cycles", 0, 1).unwrap_err(),
+            "--cycles must be >= 1, got 0"
+        );
+        assert!(positive("--x", f64::NAN).is_err());
+        assert!(non_negative("--x", 0.0).is_ok());
+        assert!(acute_deg("--a", 90.0).is_err());
+        assert!(at_most("--a", 2.0, "--b", 1.0)
+            .unwrap_err()
+            .contains("--b (1)"));
+        assert!(finite("--v", -7.0).is_ok());
+    }
+}
