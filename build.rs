@@ -51,14 +51,17 @@ fn main() {
 /// fixed date (a source tarball without git). Never the clock, so two
 /// builds of one commit give the same XML (and the same archive).
 fn generation_date_and_time() -> String {
-    // When this script last ran: a commit alone does not rerun it.
+    // HEAD's time when this script last ran: a commit alone does not rerun
+    // it (watching git would rebuild the FMU after every commit), so a
+    // fresh build, or SOURCE_DATE_EPOCH, is what pins the date.
     println!("cargo:rerun-if-env-changed=SOURCE_DATE_EPOCH");
     const FALLBACK: i64 = 1_767_225_600; // 2026-01-01T00:00:00Z
-    let from_env = std::env::var("SOURCE_DATE_EPOCH").ok();
-    let secs = from_env
-        .and_then(|s| s.trim().parse::<i64>().ok())
-        .or_else(head_commit_time)
-        .unwrap_or(FALLBACK);
+    let secs = match std::env::var("SOURCE_DATE_EPOCH") {
+        Ok(s) => s.trim().parse::<i64>().unwrap_or_else(|_| {
+            panic!("SOURCE_DATE_EPOCH must be whole seconds since 1970, got `{s}`")
+        }),
+        Err(_) => head_commit_time().unwrap_or(FALLBACK),
+    };
     iso8601_utc(secs)
 }
 

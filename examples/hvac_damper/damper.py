@@ -289,7 +289,7 @@ def plot(path, data, controller, title):
     flow.set_ylabel("airflow [m/s]")
     # One legend for both axes of the panel: the stroke and the airflow.
     lines = ax[4].get_lines() + flow.get_lines()
-    ax[4].legend(lines, [line.get_label() for line in lines], loc="best")
+    ax[4].legend(lines, [line.get_label() for line in lines], loc="center right")
     ax[4].set_xlabel("time [s]")
     for a in ax:
         a.grid(True, alpha=0.3)
