@@ -341,3 +341,58 @@ fn a_load_step_that_takes_the_wire_stress_through_zero_still_balances() {
         assert!(a.outputs().stress < p.initial_stress());
     }
 }
+
+#[test]
+fn one_step_of_1e6_s_and_of_1e7_s_at_rest_succeeds() {
+    // No fixed largest step: a building master's long steps at 0 V.
+    for span in [1e6, 1e7] {
+        let mut a = Actuator::new(Parameters::table1(), common::config(1e-6)).unwrap();
+        a.advance_to(span).unwrap();
+        assert_eq!(a.time(), span);
+        let o = a.outputs();
+        let ambient = Parameters::table1().ambient_temperature;
+        assert!((o.wire_temperature - ambient).abs() < 1e-9, "{o:?}");
+        assert_eq!(a.branch(), Branch::None);
+        assert!(a.stats().steps < 500, "{span} s: {:?}", a.stats());
+    }
+}
+
+#[test]
+fn a_day_of_long_steps_heats_and_cools_like_short_ones() {
+    // 900 s steps with a 7 V pulse and the ambient set anew every step: the
+    // event horizon keeps the long steps from jumping the transformation.
+    // Compared with 1 s steps at the end of every 900 s block. (The branch
+    // switch counts may differ by the one where the transformation stalls at
+    // the pulse's steady state, which 1 s steps happen to land on.)
+    let p = Parameters::table1();
+    let run = |dt: f64| {
+        let mut a = Actuator::new(p, common::config(1e-8)).unwrap();
+        let mut t = 0.0;
+        let mut ends = Vec::new();
+        for k in 0..8 {
+            let voltage = if k == 2 { 7.0 } else { 0.0 };
+            a.set_inputs(Inputs {
+                voltage,
+                ambient_temperature: p.ambient_temperature + f64::from(k),
+                load_force: 0.0,
+            })
+            .unwrap();
+            for _ in 0..(900.0 / dt) as u32 {
+                t += dt;
+                a.advance_to(t).unwrap();
+            }
+            let o = a.outputs();
+            ends.push((o.wire_temperature, o.martensite_fraction, o.stroke));
+        }
+        (ends, a.switches())
+    };
+    let (long, long_switches) = run(900.0);
+    let (short, short_switches) = run(1.0);
+    assert!(long_switches >= 3 && short_switches >= 3);
+    assert!(long[2].1 < 0.9, "the pulse transforms: {:?}", long[2]);
+    for (k, (l, s)) in long.iter().zip(&short).enumerate() {
+        assert!(common::rel(l.0, s.0) < 1e-7, "block {k}: {l:?} {s:?}");
+        assert!((l.1 - s.1).abs() < 1e-6, "block {k}: {l:?} {s:?}");
+        assert!((l.2 - s.2).abs() < 1e-9, "block {k}: {l:?} {s:?}");
+    }
+}

@@ -200,10 +200,6 @@ fn src_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
 }
 
-/// The folders checked so far; the others join when their cycles are
-/// gone (issue 9: `solver` -> `solver::radau` -> `solver` is being split).
-const CHECKED: [&str; 1] = ["fmi2"];
-
 /// The graph restricted to the modules under `folder`.
 fn within(
     edges: &BTreeMap<Module, BTreeSet<Module>>,
@@ -224,17 +220,9 @@ fn within(
 
 #[test]
 fn no_module_of_src_imports_a_module_that_imports_it_back() {
+    // Every module of src/, every folder (solver, physics, fmi2) included.
     let all = graph(&src_dir());
-    if let Some(c) = cycle(&all) {
-        let names: Vec<String> = c.iter().map(name).collect();
-        println!(
-            "import cycle outside the checked folders: {}",
-            names.join(" -> ")
-        );
-    }
-    for folder in CHECKED {
-        check(&within(&all, folder));
-    }
+    check(&all);
     let edges = within(&all, "fmi2");
     print_order(&edges);
 }

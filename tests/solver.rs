@@ -582,3 +582,54 @@ fn singular_iteration_matrix_is_survived() {
     solver.integrate(&Constant, &mut t, &mut y, 10.0).unwrap();
     assert!((y - SVector::<f64, 3>::new(10.0, -20.0, 5.0)).norm() < 1e-9);
 }
+
+/// y' = 1 (so y = t); g = w² − (y − 5)² is positive only on (5 − w, 5 + w):
+/// a switching function that crosses zero twice, close together.
+struct Bump {
+    half_width: f64,
+}
+impl OdeSystem<1> for Bump {
+    fn rhs(&self, _t: f64, _y: &Vector1<f64>) -> Vector1<f64> {
+        Vector1::new(1.0)
+    }
+    fn event_count(&self) -> usize {
+        1
+    }
+    fn events(&self, _t: f64, y: &Vector1<f64>, g: &mut [f64; MAX_EVENTS]) {
+        g[0] = self.half_width.powi(2) - (y[0] - 5.0).powi(2);
+    }
+}
+
+#[test]
+fn a_long_step_does_not_step_over_a_double_crossing() {
+    // y' = 1 is integrated exactly, so the error test lets the step grow
+    // eightfold every time: only the event horizon stops it from jumping
+    // over the bump on the way to 1e6.
+    for w in [0.5, 0.1, 1e-3] {
+        let mut solver = Radau5::<1>::new(config(1e-6, 1e-6));
+        let (mut t, mut y) = (0.0, Vector1::new(0.0));
+        let r = solver.integrate(&Bump { half_width: w }, &mut t, &mut y, 1e6);
+        assert_eq!(r, Ok(Outcome::Event { index: 0 }), "w = {w}");
+        assert!((t - (5.0 - w)).abs() < 1e-8, "w = {w}: t = {t}");
+        let steps = solver.stats().steps;
+        assert!(steps < 200, "w = {w}: {steps} steps");
+        // Past the bump the step grows again: the rest takes few steps.
+        let r = solver.integrate(&Bump { half_width: w }, &mut t, &mut y, 1e6);
+        assert_eq!(r, Ok(Outcome::Event { index: 0 }), "w = {w}: the way out");
+        assert!((t - (5.0 + w)).abs() < 1e-8, "w = {w}: t = {t}");
+        let r = solver.integrate(&Bump { half_width: w }, &mut t, &mut y, 1e6);
+        assert_eq!((r, t), (Ok(Outcome::Reached), 1e6));
+        assert!(solver.stats().steps - steps < 300, "{:?}", solver.stats());
+    }
+}
+
+#[test]
+fn a_long_interval_at_rest_takes_a_few_dozen_steps() {
+    // No fixed largest step: 1e7 s of a decay whose event never fires.
+    let mut solver = Radau5::<1>::new(config(1e-8, 1e-10));
+    let (mut t, mut y) = (0.0, Vector1::new(1.0));
+    let r = solver.integrate(&Decay { k: 0.2 }, &mut t, &mut y, 1e7);
+    assert_eq!((r, t), (Ok(Outcome::Reached), 1e7));
+    assert!(y[0].abs() < 1e-12, "{y}");
+    assert!(solver.stats().steps < 200, "{:?}", solver.stats());
+}

@@ -232,10 +232,7 @@ impl Model {
     /// leaves out the band's far end: a step that carries the wire across the
     /// whole band (fast heating through a few kelvin) still sees the sign
     /// change at the band's start, and the solver stops there.
-    fn switching(&self, t: f64, y: &State) -> [f64; 2] {
-        let Ok(p) = self.point(t, y) else {
-            return [f64::NAN; 2];
-        };
+    fn switching(&self, p: &Point, y: &State) -> [f64; 2] {
         let tr = &self.transformation;
         let (temp, sigma) = (y[slot::TEMPERATURE], y[slot::STRESS] * STRESS_SCALE);
         let xi = p.fraction.xi;
@@ -257,19 +254,44 @@ impl Model {
             },
         ]
     }
+
+    /// The state's rates at a point of (t, y).
+    fn rates(&self, p: &Point, y: &State) -> State {
+        state(
+            p.t_dot,
+            p.sigma_dot / STRESS_SCALE,
+            p.power,
+            self.wire
+                .convective_loss(y[slot::TEMPERATURE], p.inputs.ambient_temperature),
+        )
+    }
+}
+
+/// The event functions' slots in the solver's array.
+fn store(s: [f64; 2], g: &mut [f64; MAX_EVENTS]) {
+    g[0] = s[0];
+    g[1] = s[1];
 }
 
 impl OdeSystem<4> for Model {
     fn rhs(&self, t: f64, y: &State) -> State {
         match self.point(t, y) {
-            Ok(p) => state(
-                p.t_dot,
-                p.sigma_dot / STRESS_SCALE,
-                p.power,
-                self.wire
-                    .convective_loss(y[slot::TEMPERATURE], p.inputs.ambient_temperature),
-            ),
+            Ok(p) => self.rates(&p, y),
             Err(NoEquilibrium) => State::repeat(f64::NAN),
+        }
+    }
+
+    /// One `point` serves both (it is most of the cost of either).
+    fn rhs_and_events(&self, t: f64, y: &State, g: &mut [f64; MAX_EVENTS]) -> State {
+        match self.point(t, y) {
+            Ok(p) => {
+                store(self.switching(&p, y), g);
+                self.rates(&p, y)
+            }
+            Err(NoEquilibrium) => {
+                store([f64::NAN; 2], g);
+                State::repeat(f64::NAN)
+            }
         }
     }
 
@@ -278,8 +300,10 @@ impl OdeSystem<4> for Model {
     }
 
     fn events(&self, t: f64, y: &State, g: &mut [f64; MAX_EVENTS]) {
-        let s = self.switching(t, y);
-        g[0] = s[0];
-        g[1] = s[1];
+        let s = match self.point(t, y) {
+            Ok(p) => self.switching(&p, y),
+            Err(NoEquilibrium) => [f64::NAN; 2],
+        };
+        store(s, g);
     }
 }

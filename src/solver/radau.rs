@@ -19,12 +19,15 @@
 //! - `lu`: the LU factorisation of the iteration matrices.
 //! - `dense`: the collocation polynomial (dense output, Newton predictor).
 //! - `tolerances`: what the step needs of a `SolverConfig`.
+//! - `memo`: `f` and the event values where the last call landed.
 //! - `radau5`: the solver's state, its settings and counters.
 //! - `matrices`: the Jacobian and the factored iteration matrices.
 //! - `newton`: the simplified Newton iteration for the stages.
 //! - `control`: step-size control (first step, plan, proposal, failures).
 //! - `estimate`: the embedded error estimate.
 //! - `run`: the loop state of one `integrate` call; what an attempt did.
+//! - `horizon`: how far a step may grow before it could hide a double
+//!   crossing of an event function.
 //! - `events`: event location, the re-step onto an event and its polishing.
 //! - `step`: `integrate`, its loop `advance` and one attempt, `try_step`.
 //!
@@ -55,8 +58,10 @@ mod control;
 mod dense;
 mod estimate;
 mod events;
+mod horizon;
 mod lu;
 mod matrices;
+mod memo;
 mod newton;
 mod radau5;
 mod run;

@@ -2,13 +2,14 @@
 //! proposal with Gustafsson's predictive controller after an accepted step,
 //! and the shrinking after a rejected or failed one.
 //!
-//! The bound `h ≤ h_max` enters only in `plan`, `initial_step` and
-//! `accept_step`.
+//! The bound `h ≤ h_max` (none by default) enters only in `plan`,
+//! `initial_step` and `accept_step`; the event horizon (`horizon`) only in
+//! `plan_within_horizon`.
 
 use super::newton::{NewtonFail, JAC_REUSE_THETA, MAX_NEWTON_ITERS};
 use super::radau5::Radau5;
 use super::tolerances::UNIT_ROUNDOFF;
-use crate::solver::SolverError;
+use crate::solver::system::SolverError;
 use nalgebra::SVector;
 
 /// Safety factor of the proposal (RADAU5's `SAFE`).
@@ -30,7 +31,7 @@ const KEEP_H_HI: f64 = 1.2;
 /// between otherwise equal co-simulation intervals.
 pub(super) const LU_REUSE_RTOL: f64 = 1e-5;
 /// A step reaching within this factor of the end is stretched to land on it.
-const LAND_SLACK: f64 = 1.000_000_1;
+pub(super) const LAND_SLACK: f64 = 1.000_000_1;
 /// Consecutive failed Newton attempts (at shrinking h) before giving up.
 const MAX_NEWTON_FAILS: u32 = 30;
 /// Consecutive attempts with non-finite stage derivatives before giving up.
@@ -95,13 +96,7 @@ impl<const N: usize> Radau5<N> {
     /// "full steps then a stub", but the sizes repeat from one co-simulation
     /// interval to the next, so the LU factors stay valid.
     pub(super) fn plan(&self, remaining: f64, t: f64) -> Plan {
-        let hc = self.h_cand.min(self.derived.h_max);
-        let (h, lands) = split(remaining, hc, t);
-        Plan {
-            h,
-            lands,
-            candidate: hc,
-        }
+        plan_with(remaining, self.h_cand.min(self.derived.h_max), t)
     }
 
     /// First stage of Hairer's `hinit`: `0.01·|y|/|y'|` in the tolerance-scaled
@@ -221,6 +216,16 @@ impl<const N: usize> Radau5<N> {
             }
         }
         Ok(())
+    }
+}
+
+/// The plan for `remaining` from `t` with candidate `hc` (see [`Radau5::plan`]).
+pub(super) fn plan_with(remaining: f64, hc: f64, t: f64) -> Plan {
+    let (h, lands) = split(remaining, hc, t);
+    Plan {
+        h,
+        lands,
+        candidate: hc,
     }
 }
 

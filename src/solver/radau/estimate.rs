@@ -5,7 +5,7 @@ use super::lu;
 use super::newton::Stages;
 use super::radau5::Radau5;
 use super::tableau::{DD1, DD2, DD3};
-use crate::solver::OdeSystem;
+use crate::solver::system::OdeSystem;
 use nalgebra::SVector;
 
 impl<const N: usize> Radau5<N> {

@@ -4,9 +4,9 @@
 //! the end lies more than `event_tol` past the root) redone again to a
 //! corrected time.
 
-use super::radau5::Radau5;
+use super::radau5::{finite, Radau5};
 use super::run::{Attempt, Restep, Run};
-use crate::solver::{OdeSystem, SolverError, MAX_EVENTS};
+use crate::solver::system::{OdeSystem, SolverError, MAX_EVENTS};
 use nalgebra::SVector;
 
 /// Most extra re-steps to bring an event time within `event_tol` of the root.
@@ -22,18 +22,17 @@ pub(super) fn crossed(old: f64, new: f64) -> bool {
 }
 
 impl<const N: usize> Radau5<N> {
-    /// The watched event values at the end `(t1, y1)` of an accepted step
-    /// from `t0` (into `g_new`), and the earliest sign change inside the step:
-    /// the right end of its bracket and the function's index.
+    /// The earliest sign change inside an accepted step from `t0` to `t1`,
+    /// where the watched event values are `g_new`: the right end of its
+    /// bracket and the function's index.
     pub(super) fn event_in_step<S: OdeSystem<N>>(
         &self,
         sys: &S,
         run: &Run<N>,
         t0: f64,
-        (t1, y1): (f64, &SVector<f64, N>),
-        g_new: &mut [f64; MAX_EVENTS],
+        t1: f64,
+        g_new: &[f64; MAX_EVENTS],
     ) -> Result<Option<(f64, usize)>, SolverError> {
-        sys.events(t1, y1, g_new);
         if !g_new[..run.n_ev].iter().all(|g| g.is_finite()) {
             return Err(SolverError::NonFinite { t: t1 });
         }
@@ -78,7 +77,8 @@ impl<const N: usize> Radau5<N> {
         // O(h⁴) accurate inside the step; check the sign on the accurate state.
         let index = re.index;
         let mut g_r = [0.0; MAX_EVENTS];
-        sys.events(t1, &y1, &mut g_r);
+        let f1 = sys.rhs_and_events(t1, &y1, &mut g_r);
+        self.stats.rhs_evals += 1;
         if !g_r[..run.n_events].iter().all(|g| g.is_finite()) {
             return Err(SolverError::NonFinite { t: t1 });
         }
@@ -102,9 +102,10 @@ impl<const N: usize> Radau5<N> {
         // next step finds it close to its start, where its polynomial is far
         // more accurate.
         run.g_old = g_r;
+        run.h_prev = 0.0;
         run.target = run.t_end;
         run.n_ev = run.n_events;
-        run.f0 = self.eval(sys, *t, y)?;
+        run.f0 = finite(f1, t1)?;
         Ok(Attempt::Accepted { reached: false })
     }
 

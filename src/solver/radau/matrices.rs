@@ -5,7 +5,7 @@
 use super::lu;
 use super::radau5::Radau5;
 use super::tableau::{ALPH, BETA, U1};
-use crate::solver::{OdeSystem, SolverError};
+use crate::solver::system::{OdeSystem, SolverError};
 use nalgebra::{Complex, SMatrix, SVector};
 
 impl<const N: usize> Radau5<N> {

@@ -6,7 +6,7 @@ use super::lu;
 use super::radau5::Radau5;
 use super::tableau::{from_eigenbasis, to_eigenbasis, Triple, ALPH, BETA, C1, C2, U1};
 use super::tolerances::UNIT_ROUNDOFF;
-use crate::solver::OdeSystem;
+use crate::solver::system::OdeSystem;
 use nalgebra::{Complex, SVector};
 
 /// Most Newton iterations per step (RADAU5's `NIT`).

@@ -2,8 +2,9 @@
 //! in `step` and the files it calls.
 
 use super::dense::Collocation;
+use super::memo::EndMemo;
 use super::tolerances::Derived;
-use crate::solver::{OdeSystem, SolverConfig, SolverError, Stats};
+use crate::solver::system::{OdeSystem, SolverConfig, SolverError, Stats, MAX_EVENTS};
 use nalgebra::{Complex, SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
@@ -57,6 +58,9 @@ pub struct Radau5<const N: usize> {
     pub(super) end_t: f64,
     pub(super) end_y: SVector<f64, N>,
     pub(super) stats: Stats,
+    /// `f` and `g` at `(end_t, end_y)`, if the last call landed there.
+    #[serde(skip)]
+    pub(super) memo: EndMemo<N>,
 }
 
 impl<const N: usize> Radau5<N> {
@@ -84,6 +88,7 @@ impl<const N: usize> Radau5<N> {
             end_t: 0.0,
             end_y: SVector::zeros(),
             stats: Stats::default(),
+            memo: EndMemo::default(),
         }
     }
 
@@ -111,6 +116,7 @@ impl<const N: usize> Radau5<N> {
         self.jac_ok = false;
         self.lu_ok = false;
         self.poly_ok = false;
+        self.memo.forget();
     }
 
     /// Counters since creation.
@@ -127,11 +133,33 @@ impl<const N: usize> Radau5<N> {
         y: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, SolverError> {
         self.stats.rhs_evals += 1;
-        let f = sys.rhs(t, y);
-        if f.iter().all(|v| v.is_finite()) {
-            Ok(f)
-        } else {
-            Err(SolverError::NonFinite { t })
-        }
+        finite(sys.rhs(t, y), t)
+    }
+
+    /// `f(t, y)` and the event values into `g`, from one evaluation where
+    /// the system shares it; counted as one `f`, `f` checked.
+    #[inline]
+    pub(super) fn eval_with_events<S: OdeSystem<N>>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        y: &SVector<f64, N>,
+        g: &mut [f64; MAX_EVENTS],
+    ) -> Result<SVector<f64, N>, SolverError> {
+        self.stats.rhs_evals += 1;
+        finite(sys.rhs_and_events(t, y, g), t)
+    }
+}
+
+/// `f` if every component is finite.
+#[inline]
+pub(super) fn finite<const N: usize>(
+    f: SVector<f64, N>,
+    t: f64,
+) -> Result<SVector<f64, N>, SolverError> {
+    if f.iter().all(|v| v.is_finite()) {
+        Ok(f)
+    } else {
+        Err(SolverError::NonFinite { t })
     }
 }

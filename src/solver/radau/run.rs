@@ -1,7 +1,7 @@
 //! The state of one `integrate` call's step loop, and what one attempt did.
 
 use super::control::Failures;
-use crate::solver::MAX_EVENTS;
+use crate::solver::system::MAX_EVENTS;
 use nalgebra::SVector;
 
 /// What one step attempt did.
@@ -45,6 +45,10 @@ pub(super) struct Run<const N: usize> {
     pub(super) n_ev: usize,
     /// Event values at the current step's start.
     pub(super) g_old: [f64; MAX_EVENTS],
+    /// Event values at the start of the previous accepted step of this call
+    /// and that step's size (`h_prev = 0`: none yet), for the event horizon.
+    pub(super) g_prev: [f64; MAX_EVENTS],
+    pub(super) h_prev: f64,
     /// Set while re-stepping onto a located event.
     pub(super) restep: Option<Restep<N>>,
     /// Step attempts so far (bounded by `max_steps`).

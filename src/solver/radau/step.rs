@@ -6,9 +6,9 @@ use super::control::{Failures, Plan, Proposal, LU_REUSE_RTOL};
 use super::dense::Collocation;
 use super::events::crossed;
 use super::newton::NewtonFail;
-use super::radau5::Radau5;
+use super::radau5::{finite, Radau5};
 use super::run::{Attempt, Run};
-use crate::solver::{OdeSystem, Outcome, SolverError, MAX_EVENTS};
+use crate::solver::system::{OdeSystem, Outcome, SolverError, MAX_EVENTS};
 use nalgebra::SVector;
 
 /// Intervals at most this long, relative to max(1, |t|), are taken as one
@@ -67,6 +67,10 @@ impl<const N: usize> Radau5<N> {
         if result.is_err() {
             // The polynomial may belong to a step that was not committed.
             self.poly_ok = false;
+        }
+        if result != Ok(Outcome::Reached) {
+            // The caller switches the system on an event.
+            self.memo.forget();
         }
         self.end_t = *t;
         self.end_y = *y;
@@ -134,16 +138,23 @@ impl<const N: usize> Radau5<N> {
         y: &SVector<f64, N>,
         t_end: f64,
     ) -> Result<Run<N>, SolverError> {
-        // f(t, y) is recomputed at every call: the system's inputs may have
-        // changed since the previous one.
-        let f0 = self.eval(sys, t, y)?;
+        // f(t, y) is recomputed unless the previous call landed exactly
+        // here and the system has not changed since (no restart, no event).
         let n_events = sys.event_count().min(MAX_EVENTS);
         let mut g_old = [0.0; MAX_EVENTS];
-        if n_events > 0 {
-            sys.events(t, y, &mut g_old);
-            if !g_old[..n_events].iter().all(|g| g.is_finite()) {
-                return Err(SolverError::NonFinite { t });
+        let f0 = match self.memo.at(t, y) {
+            Some((f, g)) => {
+                // Counted as evaluated: the counters do not depend on the
+                // cache (an FMU state restores without it).
+                self.stats.rhs_evals += 1;
+                g_old = g;
+                finite(f, t)?
             }
+            None if n_events > 0 => self.eval_with_events(sys, t, y, &mut g_old)?,
+            None => self.eval(sys, t, y)?,
+        };
+        if n_events > 0 && !g_old[..n_events].iter().all(|g| g.is_finite()) {
+            return Err(SolverError::NonFinite { t });
         }
         if self.h_cand <= 0.0 || !self.h_cand.is_finite() {
             self.h_cand = self.initial_step(y, &f0);
@@ -155,6 +166,8 @@ impl<const N: usize> Radau5<N> {
             n_events,
             n_ev: n_events,
             g_old,
+            g_prev: [0.0; MAX_EVENTS],
+            h_prev: 0.0,
             restep: None,
             attempts: 0,
             fresh_jac: false,
@@ -170,7 +183,7 @@ impl<const N: usize> Radau5<N> {
         t: &mut f64,
         y: &mut SVector<f64, N>,
     ) -> Result<Attempt, SolverError> {
-        let plan = self.plan(run.target - *t, *t);
+        let plan = self.plan_within_horizon(sys, run, *t)?;
         let t_new = if plan.lands { run.target } else { *t + plan.h };
         if !self.refresh_matrices(sys, run, (*t, &*y), plan.h)? {
             return Ok(Attempt::Rejected);
@@ -243,11 +256,15 @@ impl<const N: usize> Radau5<N> {
                 return self.land_on_event(sys, run, (t, y), (t_new, y_new), re);
             }
         }
+        // f and the event values at the step's end from one evaluation: the
+        // next step (or the next call, through the memo) starts there.
         let mut g_new = [0.0; MAX_EVENTS];
+        let mut f_new = None;
         if run.n_ev > 0 {
-            if let Some((t_right, index)) =
-                self.event_in_step(sys, run, *t, (t_new, &y_new), &mut g_new)?
-            {
+            let f = sys.rhs_and_events(t_new, &y_new, &mut g_new);
+            self.stats.rhs_evals += 1;
+            f_new = Some(f);
+            if let Some((t_right, index)) = self.event_in_step(sys, run, *t, t_new, &g_new)? {
                 if t_right == t_new {
                     *t = t_new;
                     *y = y_new;
@@ -260,10 +277,18 @@ impl<const N: usize> Radau5<N> {
         *t = t_new;
         *y = y_new;
         if plan.lands {
+            if let Some(f) = f_new {
+                self.memo.store(t_new, &y_new, &f, &g_new);
+            }
             return Ok(Attempt::Accepted { reached: true });
         }
-        run.f0 = self.eval(sys, *t, y)?;
+        run.f0 = match f_new {
+            Some(f) => finite(f, t_new)?,
+            None => self.eval(sys, t_new, y)?,
+        };
         if run.n_ev > 0 {
+            run.g_prev = run.g_old;
+            run.h_prev = plan.h;
             run.g_old = g_new;
         }
         Ok(Attempt::Accepted { reached: false })

@@ -1,6 +1,6 @@
 //! Tolerances and limits derived once from a [`SolverConfig`].
 
-use crate::solver::SolverConfig;
+use crate::solver::system::SolverConfig;
 use serde::{Deserialize, Serialize};
 
 /// Unit roundoff as RADAU5 uses it (`UROUND`).
@@ -20,7 +20,7 @@ pub(super) struct Derived {
     /// The user's tolerances, sanitised (for the initial step guess).
     pub(super) rtol_user: f64,
     pub(super) atol_user: f64,
-    /// `config.h_max`, or infinity if that is not a positive number.
+    /// `config.h_max`, or `f64::MAX` (none) if that is not a positive number.
     pub(super) h_max: f64,
 }
 
@@ -36,11 +36,8 @@ impl Derived {
         let rtol = 0.1 * rtol_user.powf(2.0 / 3.0);
         let atol = rtol * (atol_user / rtol_user);
         let newton_tol = (10.0 * UNIT_ROUNDOFF / rtol).max(0.03f64.min(rtol.sqrt()));
-        let h_max = if c.h_max > 0.0 {
-            c.h_max
-        } else {
-            f64::INFINITY
-        };
+        // f64::MAX, not infinity: the state serialises to JSON, which has none.
+        let h_max = if c.h_max > 0.0 { c.h_max } else { f64::MAX };
         Self {
             rtol,
             atol,
