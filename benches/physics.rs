@@ -2,8 +2,11 @@
 //!
 //! Prints, for communication steps of 1 ms, 10 ms and 0.1 s: wall time per
 //! step, internal solver steps and rejections per communication step, and heap
-//! allocations per step (counted by a global allocator); then the cost of
-//! the FMU's C boundary ([`fmi_boundary`]). Never asserts time.
+//! allocations per step (counted by a global allocator); the same for a day
+//! of 60 s steps and a month of 900 s steps of a building master (5 V in two
+//! 900 s windows a day, the ambient set anew every step); one step of 1e6 s
+//! and 1e7 s at 0 V; then the cost of the FMU's C boundary
+//! ([`fmi_boundary`]). Never asserts time.
 
 mod fmi_boundary;
 
@@ -49,12 +52,7 @@ fn run(step: f64, params: Parameters) -> Figures {
         ..Protocol::default()
     };
     let grid = protocol.grid();
-    let cfg = SolverConfig {
-        rtol: 1e-8,
-        atol: 1e-8,
-        ..SolverConfig::default()
-    };
-    let mut a = Actuator::new(params, cfg).expect("valid");
+    let mut a = Actuator::new(params, config()).expect("valid");
     let ambient = params.ambient_temperature;
     let mut sink = 0.0;
     let before = ALLOCATIONS.load(Ordering::Relaxed);
@@ -85,6 +83,57 @@ fn run(step: f64, params: Parameters) -> Figures {
     }
 }
 
+/// `step`-second steps for `days` (see the module doc).
+fn building(step: f64, days: f64, params: Parameters) -> Figures {
+    let mut a = Actuator::new(params, config()).expect("valid");
+    let n = (days * 86400.0 / step).round() as u64;
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let start = Instant::now();
+    for k in 0..n {
+        let t = k as f64 * step;
+        let day = t % 86400.0;
+        let on = (21600.0..22500.0).contains(&day) || (64800.0..65700.0).contains(&day);
+        let inputs = Inputs {
+            voltage: if on { 5.0 } else { 0.0 },
+            ambient_temperature: 293.15 + 5.0 * (2.0 * std::f64::consts::PI * t / 86400.0).sin(),
+            load_force: 0.0,
+        };
+        a.set_inputs(inputs).expect("finite");
+        a.advance_to(t + step).expect("runs");
+        std::hint::black_box(a.outputs());
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let stats = a.stats();
+    Figures {
+        wall_per_step: wall / n as f64,
+        steps: n,
+        internal: stats.steps,
+        rejected: stats.rejected,
+        allocations: ALLOCATIONS.load(Ordering::Relaxed) - before,
+    }
+}
+
+fn config() -> SolverConfig {
+    SolverConfig {
+        rtol: 1e-8,
+        atol: 1e-8,
+        ..SolverConfig::default()
+    }
+}
+
+fn print_row(label: &str, f: &Figures) {
+    println!(
+        "{:>10} {:>10} {:>12.3}µs {:>14} {:>12.3} {:>12} {:>14.4}",
+        label,
+        f.steps,
+        f.wall_per_step * 1e6,
+        f.internal,
+        f.internal as f64 / f.steps as f64,
+        f.rejected,
+        f.allocations as f64 / f.steps as f64
+    );
+}
+
 fn main() {
     let params = Parameters::table1();
     println!("paper protocol (7 V, 2 cycles, 50 s), Table 1, rtol 1e-8");
@@ -99,15 +148,22 @@ fn main() {
             .map(|_| run(step, params))
             .min_by(|a, b| a.wall_per_step.total_cmp(&b.wall_per_step))
             .expect("three runs");
+        print_row(&format!("{step}s"), &f);
+    }
+    println!("building master, 5 V twice a day for 900 s, ambient 293.15 K ± 5 K set every step");
+    let _ = building(900.0, 1.0, params);
+    print_row("60s day", &building(60.0, 1.0, params));
+    print_row("900s month", &building(900.0, 30.0, params));
+    for span in [1e6, 1e7] {
+        let mut a = Actuator::new(params, config()).expect("valid");
+        let start = Instant::now();
+        let r = a.advance_to(span);
+        let wall = start.elapsed().as_secs_f64();
         println!(
-            "{:>9}s {:>10} {:>12.3}µs {:>14} {:>12.3} {:>12} {:>14.4}",
-            step,
-            f.steps,
-            f.wall_per_step * 1e6,
-            f.internal,
-            f.internal as f64 / f.steps as f64,
-            f.rejected,
-            f.allocations as f64 / f.steps as f64
+            "one step of {span:e} s at 0 V: {r:?}, {:.3} ms, T = {} K, {} internal steps",
+            wall * 1e3,
+            a.outputs().wire_temperature,
+            a.stats().steps
         );
     }
     fmi_boundary::print();

@@ -50,9 +50,9 @@ impl<const N: usize> Radau5<N> {
 
     /// The longest step from `t` the switching functions allow: `2τ` of the
     /// one nearest to zero in time (infinite if none heads there). Without a
-    /// slope (no previous step whose start is known), the previous step's
-    /// size, or no bound after a restart (the first step is Hairer's small
-    /// initial guess).
+    /// slope (the first step after a restart, an event or a move of the
+    /// state by the caller) no bound: that step is the controller's guess
+    /// from where the last step ended, and the next one has a slope.
     fn horizon<S: OdeSystem<N>>(&self, sys: &S, run: &Run<N>, t: f64) -> Result<f64, SolverError> {
         let mut before = [0.0; MAX_EVENTS];
         let dt = if run.h_prev > 0.0 {
@@ -63,11 +63,9 @@ impl<const N: usize> Radau5<N> {
             let ta = t - self.h_acc;
             sys.events(ta, &self.poly.eval(ta), &mut before);
             if !before[..run.n_ev].iter().all(|g| g.is_finite()) {
-                return Ok(self.h_acc);
+                return Ok(f64::INFINITY);
             }
             self.h_acc
-        } else if self.h_acc > 0.0 {
-            return Ok(self.h_acc);
         } else {
             return Ok(f64::INFINITY);
         };
