@@ -5,8 +5,8 @@
 #    FMU (benches/trivial_fmu, built here with rustc, never shipped), at
 #    1 ms / 10 ms / 100 ms (paper protocol), a day of 60 s and a month of
 #    900 s steps, and one doStep of 1e6 s and 1e7 s;
-# 2. instructions per doStep inside fmi2DoStep (callgrind), if valgrind is there;
-# 3. heap allocations per doStep of the .so (valgrind's dhat), if valgrind is there;
+# 2. instructions per step (callgrind) and heap allocations per step (dhat),
+#    if valgrind is there (through the ctypes loop: subtract the trivial FMU's);
 # 4. `cargo bench -p sma-actuator --bench physics` (the rlib path: wall time,
 #    internal steps, allocations per step with a counting allocator, the
 #    C boundary), unless NO_CARGO_BENCH=1;
@@ -31,30 +31,31 @@ printf '\n== raw ctypes ==\n'
 python3 tests/python/bench_steps.py --guid "$guid" "${sos[@]}"
 
 if command -v valgrind >/dev/null; then
-    printf '\n== instructions per fmi2DoStep (callgrind, inside fmi2DoStep) ==\n'
-    for pair in "ours=$so" ${BASELINE_SO:+"baseline=$BASELINE_SO"} "trivial=$trivial"; do
-        for case in 1ms 900s-month; do
-            out=$(mktemp)
-            valgrind --tool=callgrind --collect-atstart=no --toggle-collect=fmi2DoStep \
-                --callgrind-out-file="$out" python3 tests/python/bench_steps.py \
-                --guid "$guid" --so "$pair" --case "$case" 2>/dev/null | tail -1 >"$out.txt"
-            steps=$(awk '{gsub(/[(),]/," "); print $4}' "$out.txt")
-            ir=$(awk '/^summary:|^totals:/ {print $2; exit}' "$out")
-            echo "${pair%%=*} $case: $ir instructions in $steps doSteps: $((ir / steps)) per doStep"
-            rm -f "$out" "$out.txt"
-        done
-    done
-    printf '\n== heap allocations per fmi2DoStep of the .so (dhat; the 1 ms paper protocol) ==\n'
-    for pair in "ours=$so" ${BASELINE_SO:+"baseline=$BASELINE_SO"}; do
+    # The interpreter itself, not a shim (pyenv's is a script).
+    py=$(python3 -c 'import sys; print(sys.executable)')
+    count() { # tool, .so, case -> the total of the tool's count
+        local out
         out=$(mktemp)
-        # Allocation counts of the whole process: python's own are subtracted
-        # by running the trivial FMU the same way.
-        for p in "$pair" "trivial=$trivial"; do
-            valgrind --tool=dhat --dhat-out-file="$out" python3 tests/python/bench_steps.py \
-                --guid "$guid" --so "$p" --case 1ms 2>&1 >/dev/null |
+        if [ "$1" = callgrind ]; then
+            valgrind --tool=callgrind --callgrind-out-file="$out" "$py" tests/python/bench_steps.py \
+                --guid "$guid" --so "x=$2" --case "$3" >/dev/null 2>&1
+            awk '/^totals:/ {print $2}' "$out"
+        else
+            valgrind --tool=dhat --dhat-out-file="$out" "$py" tests/python/bench_steps.py \
+                --guid "$guid" --so "x=$2" --case "$3" 2>&1 >/dev/null |
                 grep -o 'Total: *[0-9,]* bytes in *[0-9,]* blocks' | tr -d , | awk '{print $5}'
-        done | paste -sd' ' | awk -v l="${pair%%=*}" '{printf "%s: %.3f allocations per doStep (%d with it, %d with the trivial FMU, 50000 steps)\n", l, ($1-$2)/50000, $1, $2}'
+        fi
         rm -f "$out"
+    }
+    for tool in callgrind dhat; do
+        what=instructions
+        [ "$tool" = dhat ] && what=allocations
+        printf '\n== %s per step (%s; case 1ms minus case none, over 50000 steps; Python loop and fmi2SetReal included) ==\n' "$what" "$tool"
+        for pair in "ours=$so" ${BASELINE_SO:+"baseline=$BASELINE_SO"} "trivial=$trivial"; do
+            a=$(count "$tool" "${pair#*=}" 1ms)
+            b=$(count "$tool" "${pair#*=}" none)
+            echo "${pair%%=*}: $(( (a - b) / 50000 )).$(( (a - b) % 50000 * 100 / 50000 )) per step"
+        done
     done
 fi
 

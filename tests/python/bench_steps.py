@@ -7,8 +7,9 @@ benches/trivial_fmu): the paper protocol at 1 ms, 10 ms and 100 ms (50 s,
 temperature). Needs only ctypes. Prints, asserts nothing.
 
 Usage: python bench_steps.py --so ours=PATH [--so trivial=PATH ...]
-         [--guid GUID] [--repeat N] [--case NAME]   (--case: one case, once:
-         for callgrind, which counts the instructions inside fmi2DoStep)
+         [--guid GUID] [--repeat N] [--case NAME]   (--case: one case, once,
+         for callgrind: the instructions of case 1ms minus those of case
+         none, over 50000, are one step's, Python's loop included)
 """
 
 import argparse
@@ -108,6 +109,7 @@ def building(fmu, h, days):
 
 
 CASES = {
+    "none": lambda f: (0.0, 1),
     "1ms": lambda f: paper(f, 1e-3),
     "10ms": lambda f: paper(f, 1e-2),
     "100ms": lambda f: paper(f, 1e-1),
@@ -139,6 +141,8 @@ def main():
     print(f"raw ctypes, one fmi2SetReal + one fmi2DoStep per step; best of {args.repeat}; us per step")
     print(f"{'case':<12}" + "".join(f"{label:>14}" for label, _ in sos) + "   (ratio to the last column)")
     for case, fn in CASES.items():
+        if case == "none":
+            continue
         row = []
         for label, so in sos:
             best = math.inf
