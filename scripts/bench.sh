@@ -1,15 +1,71 @@
 #!/usr/bin/env bash
-# The cost of one fmi2DoStep through raw ctypes and through fmpy's
-# FMU2Slave, for the paper protocol at 1 ms and 10 ms steps (prints
-# figures, asserts nothing). The pure-physics cost is `cargo bench`.
+# The cost of one fmi2DoStep, printed (asserts nothing):
+# 1. raw ctypes (tests/python/bench_steps.py): ours, an optional baseline
+#    build (BASELINE_SO=path/to/libsma_actuator.so) and the trivial Dahlquist
+#    FMU (benches/trivial_fmu, built here with rustc, never shipped), at
+#    1 ms / 10 ms / 100 ms (paper protocol), a day of 60 s and a month of
+#    900 s steps, and one doStep of 1e6 s and 1e7 s;
+# 2. instructions per step (callgrind) and heap allocations per step (dhat),
+#    if valgrind is there (through the ctypes loop: subtract the trivial FMU's);
+# 4. `cargo bench -p sma-actuator --bench physics` (the rlib path: wall time,
+#    internal steps, allocations per step with a counting allocator, the
+#    C boundary), unless NO_CARGO_BENCH=1;
+# 5. fmpy's FMU2Slave and raw ctypes for 1 ms / 10 ms (tests/python/bench_dostep.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 target="${CARGO_TARGET_DIR:-target}"
 fmu=target/fmu/SmaBipennateActuator.fmu
+so="$target/release/libsma_actuator.so"
+trivial="$target/bench/libtrivial_fmu.so"
 
 cargo build --release
-"$target/release/sma-actuator" package --so "$target/release/libsma_actuator.so" --out "$fmu"
+mkdir -p "$target/bench"
+rustc --edition 2021 -O --crate-type cdylib benches/trivial_fmu/trivial_fmu.rs -o "$trivial"
+guid=$(grep -o 'guid="[^"]*"' "$(ls -t "$target"/release/build/sma-actuator-*/out/modelDescription.xml | head -1)" | cut -d'"' -f2)
+sos=(--so "ours=$so")
+if [ -n "${BASELINE_SO:-}" ]; then sos+=(--so "baseline=$BASELINE_SO"); fi
+sos+=(--so "trivial=$trivial")
+
+printf '\n== raw ctypes ==\n'
+python3 tests/python/bench_steps.py --guid "$guid" "${sos[@]}"
+
+if command -v valgrind >/dev/null; then
+    # The interpreter itself, not a shim (pyenv's is a script).
+    py=$(python3 -c 'import sys; print(sys.executable)')
+    count() { # tool, .so, case -> the total of the tool's count
+        local out
+        out=$(mktemp)
+        if [ "$1" = callgrind ]; then
+            valgrind --tool=callgrind --callgrind-out-file="$out" "$py" tests/python/bench_steps.py \
+                --guid "$guid" --so "x=$2" --case "$3" >/dev/null 2>&1
+            awk '/^totals:/ {print $2}' "$out"
+        else
+            valgrind --tool=dhat --dhat-out-file="$out" "$py" tests/python/bench_steps.py \
+                --guid "$guid" --so "x=$2" --case "$3" 2>&1 >/dev/null |
+                grep -o 'Total: *[0-9,]* bytes in *[0-9,]* blocks' | tr -d , | awk '{print $5}'
+        fi
+        rm -f "$out"
+    }
+    for tool in callgrind dhat; do
+        what=instructions
+        [ "$tool" = dhat ] && what=allocations
+        printf '\n== %s per step (%s; case 1ms minus case none, over 50000 steps; Python loop and fmi2SetReal included) ==\n' "$what" "$tool"
+        for pair in "ours=$so" ${BASELINE_SO:+"baseline=$BASELINE_SO"} "trivial=$trivial"; do
+            a=$(count "$tool" "${pair#*=}" 1ms)
+            b=$(count "$tool" "${pair#*=}" none)
+            echo "${pair%%=*}: $(( (a - b) / 50000 )).$(( (a - b) % 50000 * 100 / 50000 )) per step"
+        done
+    done
+fi
+
+if [ "${NO_CARGO_BENCH:-0}" != 1 ]; then
+    printf '\n== cargo bench --bench physics (rlib) ==\n'
+    cargo bench -p sma-actuator --bench physics
+fi
+
+printf '\n== fmpy FMU2Slave (tests/python/bench_dostep.py) ==\n'
+"$target/release/sma-actuator" package --so "$so" --out "$fmu"
 if [ ! -x .venv/bin/python ]; then
     python3 -m venv .venv
 fi
