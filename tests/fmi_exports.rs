@@ -9,8 +9,6 @@
 //! Linux only: the checks are of an ELF binary.
 #![cfg(target_os = "linux")]
 
-#![cfg(unix)]
-
 mod fmi_support;
 
 use std::path::{Path, PathBuf};
