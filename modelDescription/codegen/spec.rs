@@ -18,6 +18,9 @@ pub struct Interface {
     pub log_categories: Vec<LogCategory>,
     #[serde(rename = "unit")]
     pub units: Vec<Unit>,
+    /// Enumeration types (FMI 2.0 `TypeDefinitions/SimpleType`).
+    #[serde(rename = "type_definition", default)]
+    pub type_definitions: Vec<TypeDefinition>,
     #[serde(rename = "variable")]
     pub variables: Vec<Variable>,
 }
@@ -106,6 +109,25 @@ fn one() -> f64 {
     1.0
 }
 
+/// An Enumeration type: its name and items (values from 1, unique).
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TypeDefinition {
+    pub name: String,
+    pub description: String,
+    #[serde(rename = "item")]
+    pub items: Vec<EnumItem>,
+}
+
+/// One item of an Enumeration type.
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnumItem {
+    pub name: String,
+    pub value: i32,
+    pub description: String,
+}
+
 /// A start value as written in TOML (an integer or a float literal).
 #[derive(Clone, Copy, Debug, Deserialize, Serialize)]
 #[serde(untagged)]
@@ -129,6 +151,9 @@ pub struct Variable {
     pub unit: Option<String>,
     pub display_unit: Option<String>,
     pub description: String,
+    /// The Enumeration type of an `Enumeration` variable.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub declared_type: Option<String>,
     pub depends_on: Option<Vec<String>>,
     pub initial_depends_on: Option<Vec<String>>,
     /// Set for a parameter of the model (`physics::Parameters`). Not part
@@ -172,7 +197,7 @@ impl Variable {
     /// The start value as it appears in the XML and in the Rust table.
     pub fn start_text(&self) -> Option<String> {
         self.start.map(|s| match (self.type_name.as_str(), s) {
-            ("Integer", Start::Int(i)) => i.to_string(),
+            ("Integer" | "Enumeration", Start::Int(i)) => i.to_string(),
             (_, Start::Int(i)) => format_real(i as f64),
             (_, Start::Float(f)) => format_real(f),
         })
@@ -298,6 +323,26 @@ impl Interface {
         self.check_dependencies(v)
     }
 
+    /// An Enumeration: a declared type that exists, no unit, not
+    /// continuous, a start that is one of its items.
+    fn check_enumeration(&self, v: &Variable) -> Result<(), String> {
+        let name = v.declared_type.as_deref().ok_or("an Enumeration needs a declared_type")?;
+        let t = self
+            .type_definitions
+            .iter()
+            .find(|t| t.name == name)
+            .ok_or_else(|| format!("declared_type `{name}` is not a type_definition"))?;
+        if v.variability == "continuous" || v.unit.is_some() || v.display_unit.is_some() {
+            return Err("an Enumeration is neither continuous nor has a unit".into());
+        }
+        match v.start {
+            Some(Start::Int(i)) if !t.items.iter().any(|it| i64::from(it.value) == i) => {
+                Err(format!("start {i} is not an item of `{name}`"))
+            }
+            _ => Ok(()),
+        }
+    }
+
     fn check_type_and_unit(&self, v: &Variable) -> Result<(), String> {
         match v.type_name.as_str() {
             "Real" => {}
@@ -307,8 +352,14 @@ impl Interface {
             "Integer" if v.unit.is_some() || v.display_unit.is_some() => {
                 return Err("an Integer has no unit in FMI 2.0".into())
             }
-            "Integer" => return Ok(()),
-            other => return Err(format!("type `{other}` is not supported (Real, Integer)")),
+            "Integer" if v.declared_type.is_none() => return Ok(()),
+            "Enumeration" => return self.check_enumeration(v),
+            "Integer" => return Err("only an Enumeration has a declared_type".into()),
+            other => {
+                return Err(format!(
+                    "type `{other}` is not supported (Real, Integer, Enumeration)"
+                ))
+            }
         }
         let Some(unit) = &v.unit else {
             return Err("a Real needs a unit".into());
@@ -473,7 +524,9 @@ fn check_start(v: &Variable, case: Case) -> Result<(), String> {
         _ => {}
     }
     match (v.type_name.as_str(), v.start) {
-        ("Integer", Some(Start::Float(_))) => Err("an Integer start must be an integer".into()),
+        ("Integer" | "Enumeration", Some(Start::Float(_))) => {
+            Err("an Integer start must be an integer".into())
+        }
         ("Integer", Some(Start::Int(i))) if i32::try_from(i).is_err() => {
             Err("start out of the fmi2Integer range".into())
         }

@@ -33,6 +33,7 @@ pub fn model_description(spec: &Interface, guid: &str, version: &str) -> io::Res
     element(&mut w, "fmiModelDescription", &root, |w| {
         co_simulation(w, spec)?;
         unit_definitions(w, &spec.units)?;
+        type_definitions(w, spec)?;
         log_categories(w, spec)?;
         default_experiment(w, spec)?;
         model_variables(w, spec)?;
@@ -85,6 +86,35 @@ fn unit_definitions(w: &mut W, units: &[Unit]) -> io::Result<()> {
     element(w, "UnitDefinitions", &vec![], |w| {
         for u in units {
             unit(w, u)?;
+        }
+        Ok(())
+    })
+}
+
+/// The Enumeration types, if there are any.
+fn type_definitions(w: &mut W, spec: &Interface) -> io::Result<()> {
+    if spec.type_definitions.is_empty() {
+        return Ok(());
+    }
+    element(w, "TypeDefinitions", &vec![], |w| {
+        for t in &spec.type_definitions {
+            let attrs: Attrs = vec![
+                ("name", t.name.clone()),
+                ("description", t.description.clone()),
+            ];
+            element(w, "SimpleType", &attrs, |w| {
+                element(w, "Enumeration", &vec![], |w| {
+                    for it in &t.items {
+                        let item: Attrs = vec![
+                            ("name", it.name.clone()),
+                            ("value", it.value.to_string()),
+                            ("description", it.description.clone()),
+                        ];
+                        empty(w, "Item", &item)?;
+                    }
+                    Ok(())
+                })
+            })?;
         }
         Ok(())
     })
@@ -167,6 +197,9 @@ fn scalar_variable(w: &mut W, v: &Variable) -> io::Result<()> {
         attrs.push(("initial", i.clone()));
     }
     let mut typed: Attrs = Vec::new();
+    if let Some(t) = &v.declared_type {
+        typed.push(("declaredType", t.clone()));
+    }
     if let Some(u) = &v.unit {
         typed.push(("unit", u.clone()));
     }

@@ -1,7 +1,8 @@
 //! FMU states: snapshots of an instance's model part, handed to the
 //! importer as opaque pointers, and their byte form.
 //!
-//! Byte form (little endian), version 1:
+//! Byte form (little endian), version 2 (version 2: the validity limits
+//! moved into the parameters, `limit_action`, `limit_exceeded`, `terminated`):
 //!
 //! | bytes | content                                              |
 //! |-------|------------------------------------------------------|
@@ -23,7 +24,7 @@ use super::types::fmi2FMUstate;
 use super::variables::GUID;
 
 const MAGIC: [u8; 8] = *b"SMAFMUS\0";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 8 + 8 + 8;
 
 /// A saved state as the importer holds it (behind a handle of [`STATES`]).

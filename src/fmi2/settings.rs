@@ -12,11 +12,8 @@ pub struct Settings {
     /// at fmi2ExitInitializationMode.
     pub params: Parameters,
     pub relative_tolerance: f64,
-    pub max_wire_temperature: f64,
-    /// Validity limit of |voltage| (V): beyond it a warning, once per crossing.
-    pub max_voltage: f64,
-    /// Yield strength of the wire (Pa): a step ending above it is discarded.
-    pub yield_stress: f64,
+    /// What a step that crosses a validity limit does (`limit_action`).
+    pub limit_action: LimitAction,
     /// `relative_tolerance` was set explicitly: it then wins over the
     /// tolerance of fmi2SetupExperiment.
     pub tolerance_set: bool,
@@ -29,10 +26,32 @@ impl Settings {
         Self {
             params,
             relative_tolerance: 0.0,
-            max_wire_temperature: 0.0,
-            max_voltage: 0.0,
-            yield_stress: 0.0,
+            limit_action: LimitAction::Warn,
             tolerance_set: false,
+        }
+    }
+}
+
+/// `limit_action`: what a step that ends beyond a validity limit (yield,
+/// temperature, slack wire) does. Non-finite values are an fmi2Error in
+/// either case.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LimitAction {
+    /// 1: the step completes with fmi2Warning (logged once per crossing);
+    /// `limit_exceeded` shows the limits passed.
+    Warn = 1,
+    /// 2: the step returns fmi2Discard, the instance stays at the step's
+    /// start and fmi2GetBooleanStatus(fmi2Terminated) answers true.
+    Discard = 2,
+}
+
+impl LimitAction {
+    /// The action of the enumeration value `value`, if there is one.
+    pub fn from_i32(value: i32) -> Option<Self> {
+        match value {
+            1 => Some(Self::Warn),
+            2 => Some(Self::Discard),
+            _ => None,
         }
     }
 }

@@ -4,9 +4,10 @@
 
 use super::machine::Mode;
 use super::outcome::{Failure, Outcome};
-use super::settings::Settings;
+use super::settings::{LimitAction, Settings};
 use super::variables::{binding, Binding, Input, Var};
-use crate::physics::{Actuator, Branch, EnergyBalance, Inputs, Outputs, Parameters, KELVIN_OFFSET};
+use crate::physics::limits::{self, Limit, LimitSet};
+use crate::physics::{Actuator, Branch, EnergyBalance, Inputs, Outputs, Parameters};
 use crate::solver::SolverConfig;
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
@@ -40,6 +41,19 @@ pub struct Simulation {
     pub actuator: Option<Actuator>,
     /// |voltage| is above `max_voltage` and the warning has been given.
     pub over_voltage: bool,
+    /// `limit_exceeded`: the limits passed at the end of the last step (of
+    /// a discarded step: those that discarded it).
+    pub limit_exceeded: LimitSet,
+    /// A step was discarded at a limit (`limit_action` = discard): no
+    /// smaller step cures that, so fmi2Terminated answers true.
+    pub terminated: bool,
+}
+
+/// What a completed step reports: the branch before and after, and the
+/// warning for the limits it newly crossed (`limit_action` = warn).
+pub struct StepReport {
+    pub branches: (Branch, Branch),
+    pub warning: Option<String>,
 }
 
 /// The model quantities at one instant, computed once per get call.
@@ -68,6 +82,8 @@ impl Simulation {
             time: 0.0,
             actuator: None,
             over_voltage: false,
+            limit_exceeded: LimitSet::NONE,
+            terminated: false,
         };
         for var in Var::ALL {
             if let Some(start) = var.start_value() {
@@ -125,7 +141,10 @@ impl Simulation {
                 let v = self.values(values)?;
                 value(&v.outputs, &v.energy)
             }
-            Binding::Branch | Binding::Count(_) => unreachable!("Integer variables"),
+            Binding::Branch
+            | Binding::Count(_)
+            | Binding::LimitExceeded
+            | Binding::LimitAction => unreachable!("Integer variables"),
         })
     }
 
@@ -135,6 +154,8 @@ impl Simulation {
         let mut settings = self.settings;
         let mut one = |var: Var| match binding(var) {
             Binding::Branch => Ok(self.values(&mut values)?.branch as i32),
+            Binding::LimitExceeded => Ok(i32::from(self.limit_exceeded.0)),
+            Binding::LimitAction => Ok(self.settings.limit_action as i32),
             // Set from a non-negative fmi2Integer, so it fits.
             Binding::Count(slot) => Ok(i32::try_from(*slot(&mut settings)).unwrap_or(i32::MAX)),
             _ => Err(wrong_type(var, "fmi2GetReal")),
@@ -186,8 +207,10 @@ impl Simulation {
             return Err(wrong_type(var, "fmi2SetReal"));
         }
         self.settable(var)?;
-        let Binding::Count(slot) = binding(var) else {
-            unreachable!("an Integer that can be set is a count")
+        let slot = match binding(var) {
+            Binding::Count(slot) => slot,
+            Binding::LimitAction => return self.set_limit_action(value),
+            _ => unreachable!("an Integer that can be set is a count or limit_action"),
         };
         let Ok(count) = u32::try_from(value) else {
             return Err(Failure::error(format!(
@@ -196,6 +219,17 @@ impl Simulation {
             )));
         };
         *slot(&mut self.settings) = count;
+        Ok(())
+    }
+
+    /// Sets `limit_action` (1 warn, 2 discard).
+    fn set_limit_action(&mut self, value: i32) -> Outcome {
+        let Some(action) = LimitAction::from_i32(value) else {
+            return Err(Failure::error(format!(
+                "`limit_action` must be 1 (warn) or 2 (discard), got {value}"
+            )));
+        };
+        self.settings.limit_action = action;
         Ok(())
     }
 
@@ -231,6 +265,10 @@ impl Simulation {
                 self.settings.tolerance_set |= var == Var::RelativeTolerance;
             }
             Binding::Count(slot) => *slot(&mut self.settings) = value as u32,
+            Binding::LimitAction => {
+                self.settings.limit_action =
+                    LimitAction::from_i32(value as i32).expect("a valid start value")
+            }
             _ => unreachable!("only inputs and parameters are stored"),
         }
     }
@@ -317,10 +355,11 @@ impl Simulation {
                 s.relative_tolerance
             ));
         }
+        let p = &s.params;
         for (name, v) in [
-            ("max_wire_temperature", s.max_wire_temperature),
-            ("max_voltage", s.max_voltage),
-            ("yield_stress", s.yield_stress),
+            ("max_wire_temperature", p.max_wire_temperature),
+            ("max_voltage", p.max_voltage),
+            ("yield_stress", p.yield_stress),
         ] {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(format!("parameter `{name}` = {v}: must be finite and > 0"));
@@ -332,11 +371,11 @@ impl Simulation {
         if params != *a.params() {
             return Err("the model's parameters are not the instance's parameters".into());
         }
-        if !(s.max_wire_temperature > params.ambient_temperature) {
+        if !(params.max_wire_temperature > params.ambient_temperature) {
             return Err(format!(
                 "parameter `max_wire_temperature` = {} K is not above the initial wire \
                  temperature {} K",
-                s.max_wire_temperature, params.ambient_temperature
+                params.max_wire_temperature, params.ambient_temperature
             ));
         }
         let elapsed = self.time - self.start_time;
@@ -370,19 +409,20 @@ impl Simulation {
         let mut params = s.params;
         params.ambient_temperature = self.inputs.ambient_temperature;
         // Written so that NaN fails too.
-        if s.max_wire_temperature
+        if params
+            .max_wire_temperature
             .partial_cmp(&params.ambient_temperature)
             != Some(Ordering::Greater)
         {
             return Err(Failure::error(format!(
                 "parameter `max_wire_temperature`: must be above the initial wire temperature \
                  (ambient_temperature = {} K), got {} K",
-                params.ambient_temperature, s.max_wire_temperature
+                params.ambient_temperature, params.max_wire_temperature
             )));
         }
         for (name, value, unit) in [
-            ("max_voltage", s.max_voltage, "V"),
-            ("yield_stress", s.yield_stress, "Pa"),
+            ("max_voltage", params.max_voltage, "V"),
+            ("yield_stress", params.yield_stress, "Pa"),
         ] {
             if !(value > 0.0) {
                 return Err(Failure::error(format!(
@@ -400,72 +440,72 @@ impl Simulation {
         let mut a = Actuator::new(params, config).map_err(fail)?;
         a.set_input_track(self.inputs, self.rates).map_err(fail)?;
         let sigma = a.outputs().stress;
-        if !(sigma.abs() < s.yield_stress) {
+        if !(sigma.abs() < params.yield_stress) {
             return Err(Failure::error(format!(
                 "parameter `yield_stress`: must be above the initial wire stress, {sigma} Pa \
                  ({} MPa, from the spring preload and load_force = {} N), got {} Pa",
                 sigma / 1e6,
                 self.inputs.load_force,
-                s.yield_stress
+                params.yield_stress
             )));
         }
         Ok(a)
     }
 
-    /// fmi2DoStep: integrates exactly to `t + h`. On a model failure or an
-    /// over-temperature the instance stays at `t` (the last successful time)
-    /// and the failure is a Discard. Returns the branch before and after.
-    pub fn do_step(&mut self, t: f64, h: f64) -> Outcome<(Branch, Branch)> {
+    /// fmi2DoStep: integrates exactly to `t + h`, in place with one
+    /// backup. On a model failure the instance stays at `t` (the last
+    /// successful time) and the failure is a Discard; a non-finite value is
+    /// an Error; a validity limit is handled as `limit_action` says.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Outcome<StepReport> {
         let target = self.check_step(t, h)?;
-        let a = self.actuator.as_ref().expect("StepComplete has a model");
-        let mut next = a.clone();
-        if let Err(e) = next.advance_to(target - self.start_time) {
+        let a = self.actuator.as_mut().expect("StepComplete has a model");
+        let backup = a.clone();
+        let before = a.branch();
+        if let Err(e) = a.advance_to(target - self.start_time) {
+            self.actuator = Some(backup);
             return Err(Failure::discard(format!(
                 "the step from t = {} s to {target} s failed: {e}; the instance stays at t = {} s",
                 self.time, self.time
             )));
         }
-        self.check_limits(&next, target)?;
-        let branches = (a.branch(), next.branch());
-        self.inputs = next.inputs();
-        self.actuator = Some(next);
+        let (y, energy) = a.outputs_and_energy();
+        let voltage = a.inputs().voltage;
+        let after = a.branch();
+        let newly = match self.check_limits(&y, &energy, voltage, target) {
+            Ok(newly) => newly,
+            Err(f) => {
+                self.actuator = Some(backup);
+                return Err(f);
+            }
+        };
+        let a = self.actuator.as_ref().expect("kept");
+        self.inputs = a.inputs();
         self.time = target;
-        Ok(branches)
+        let warning = (!newly.is_empty()).then(|| self.limit_warning(newly, &y, voltage));
+        Ok(StepReport {
+            branches: (before, after),
+            warning,
+        })
     }
 
-    /// The physical guard rails at the end of a step to `target`: the wire
-    /// temperature below `max_wire_temperature`, |σ| below `yield_stress`,
-    /// every output finite. A violation is a Discard; the instance stays at
-    /// the step's start.
-    fn check_limits(&self, next: &Actuator, target: f64) -> Outcome {
-        let y = next.outputs();
-        let stays = format!("the instance stays at t = {} s", self.time);
-        let temperature = y.wire_temperature;
-        let max = self.settings.max_wire_temperature;
-        // Written so that NaN fails too.
-        if !(temperature <= max) {
-            return Err(Failure::discard(format!(
-                "the wire temperature would reach {temperature} K ({:.1} degC) at t = {target} s, \
-                 above max_wire_temperature = {max} K ({:.1} degC); {stays}",
-                temperature - KELVIN_OFFSET,
-                max - KELVIN_OFFSET
-            )));
-        }
-        let sigma = y.stress;
-        let yield_stress = self.settings.yield_stress;
-        if !(sigma.abs() <= yield_stress) {
-            return Err(Failure::discard(format!(
-                "the wire stress would reach {sigma} Pa ({:.1} MPa) at t = {target} s, beyond \
-                 yield_stress = {yield_stress} Pa ({:.1} MPa): the wire would deform plastically; \
-                 {stays}",
-                sigma / 1e6,
-                yield_stress / 1e6
-            )));
-        }
-        let energy = next.energy();
+    /// The guard rails at the end of a step to `target`: every value
+    /// finite (else an Error), then the validity limits of
+    /// [`limits::check`]. Sets `limit_exceeded`; with `limit_action` =
+    /// discard a state limit is a Discard and sets `terminated`, with warn
+    /// it returns the state limits crossed anew (warned once per crossing).
+    /// Formats nothing unless the step fails.
+    fn check_limits(
+        &mut self,
+        y: &Outputs,
+        energy: &EnergyBalance,
+        voltage: f64,
+        target: f64,
+    ) -> Outcome<LimitSet> {
         let all = [
             y.muscle_force,
             y.stroke,
+            y.wire_temperature,
+            y.stress,
             y.strain,
             y.martensite_fraction,
             y.current,
@@ -476,11 +516,48 @@ impl Simulation {
             energy.convective,
         ];
         if all.iter().any(|v| !v.is_finite()) {
-            return Err(Failure::discard(format!(
-                "the model gives a non-finite output at t = {target} s; {stays}"
+            return Err(Failure::error(format!(
+                "the model gives a non-finite output at t = {target} s; the instance stays at \
+                 t = {} s",
+                self.time
             )));
         }
-        Ok(())
+        let p = &self.settings.params;
+        let crossed = limits::check(p, y, voltage);
+        let newly = crossed.newly(self.limit_exceeded).state_limits();
+        self.limit_exceeded = crossed;
+        let state = crossed.state_limits();
+        if state.is_empty() || self.settings.limit_action == LimitAction::Warn {
+            return Ok(newly);
+        }
+        self.terminated = true;
+        let why: Vec<String> = state
+            .iter()
+            .map(|l| limits::describe(l, p, y, voltage))
+            .collect();
+        Err(Failure::discard(format!(
+            "at t = {target} s {}; limit_action = discard: the instance stays at t = {} s and \
+             fmi2GetBooleanStatus(fmi2Terminated) is now true (no smaller step cures a limit)",
+            why.join("; "),
+            self.time
+        )))
+    }
+
+    /// The warning for the state limits `newly` crossed in a step that
+    /// went on (`limit_action` = warn).
+    fn limit_warning(&self, newly: LimitSet, y: &Outputs, voltage: f64) -> String {
+        let p = &self.settings.params;
+        let why: Vec<String> = newly
+            .iter()
+            .map(|l| limits::describe(l, p, y, voltage))
+            .collect();
+        format!(
+            "at t = {} s {}; limit_action = warn: the run goes on outside the model's validity \
+             (limit_exceeded = {}; warned once until the value is back within the limit)",
+            self.time,
+            why.join("; "),
+            self.limit_exceeded.0
+        )
     }
 
     /// The over-voltage guard: a warning text when |voltage| has just gone
@@ -489,8 +566,8 @@ impl Simulation {
     /// its sign does not matter (Joule heating is V²/R).
     pub fn voltage_warning(&mut self) -> Option<String> {
         let v = self.inputs.voltage;
-        let max = self.settings.max_voltage;
-        let over = v.abs() > max;
+        let max = self.settings.params.max_voltage;
+        let over = limits::voltage_exceeded(&self.settings.params, v);
         let crossed = over && !self.over_voltage;
         self.over_voltage = over;
         if !crossed {
@@ -511,21 +588,34 @@ impl Simulation {
         ))
     }
 
-    /// A warning text when the stress is beyond `yield_stress` now (after a
-    /// load step, which the wire takes up elastically at once): the next
-    /// fmi2DoStep will be discarded.
+    /// A warning text when the stress is beyond a limit now (after a load
+    /// step, which the wire takes up elastically at once: beyond yield, or
+    /// below zero), saying what the next fmi2DoStep will do.
     pub fn stress_warning(&self) -> Option<String> {
-        let sigma = self.actuator.as_ref()?.outputs().stress;
-        let limit = self.settings.yield_stress;
-        (sigma.abs() > limit).then(|| {
-            format!(
-                "load_force = {} N takes the wire stress to {sigma} Pa ({:.1} MPa), beyond \
-                 yield_stress = {limit} Pa: fmi2DoStep will return fmi2Discard until the load \
-                 is reduced",
-                self.inputs.load_force,
-                sigma / 1e6
-            )
-        })
+        let a = self.actuator.as_ref()?;
+        let y = a.outputs();
+        let p = &self.settings.params;
+        let crossed = limits::check(p, &y, self.inputs.voltage).state_limits();
+        let crossed = LimitSet(crossed.0 & (Limit::Yield.bit() | Limit::Slack.bit()));
+        if crossed.is_empty() {
+            return None;
+        }
+        let why: Vec<String> = crossed
+            .iter()
+            .map(|l| limits::describe(l, p, &y, self.inputs.voltage))
+            .collect();
+        let next = match self.settings.limit_action {
+            LimitAction::Warn => "the next fmi2DoStep returns fmi2Warning (limit_action = warn)",
+            LimitAction::Discard => {
+                "fmi2DoStep will return fmi2Discard until the load is changed (limit_action = \
+                 discard)"
+            }
+        };
+        Some(format!(
+            "load_force = {} N: {}; {next}",
+            self.inputs.load_force,
+            why.join("; ")
+        ))
     }
 
     /// Checks the step's arguments; returns its end time.

@@ -86,6 +86,10 @@ pub(crate) enum Binding {
     },
     /// The Integer output `transformation_branch`.
     Branch,
+    /// The Integer output `limit_exceeded` (a bit set of limits).
+    LimitExceeded,
+    /// The Enumeration parameter `limit_action`.
+    LimitAction,
     /// A Real local, from the outputs or the energy account.
     Local(fn(&Outputs, &crate::physics::EnergyBalance) -> f64),
     /// A Real parameter.
@@ -136,6 +140,8 @@ pub(crate) fn binding(var: Var) -> Binding {
         Var::Power => output(|o| o.power, |r| r.power, Voltage(|s| s.power_by_voltage)),
         Var::Resistance => output(|o| o.resistance, |r| r.resistance, Feedthrough::None),
         Var::TransformationBranch => Binding::Branch,
+        Var::LimitExceeded => Binding::LimitExceeded,
+        Var::LimitAction => Binding::LimitAction,
         Var::YoungsModulus => Local(|o, _| o.youngs_modulus),
         Var::AusteniteStartEffective => Local(|o, _| o.austenite_start_effective),
         Var::AusteniteFinishEffective => Local(|o, _| o.austenite_finish_effective),
@@ -179,9 +185,9 @@ pub(crate) fn binding(var: Var) -> Binding {
         Var::Level5PennationAngle => Parameter(|s| &mut s.params.levels[3].pennation_angle),
         Var::Level5BranchLength => Parameter(|s| &mut s.params.levels[3].branch_length),
         Var::RelativeTolerance => Parameter(|s| &mut s.relative_tolerance),
-        Var::MaxWireTemperature => Parameter(|s| &mut s.max_wire_temperature),
-        Var::MaxVoltage => Parameter(|s| &mut s.max_voltage),
-        Var::YieldStress => Parameter(|s| &mut s.yield_stress),
+        Var::MaxWireTemperature => Parameter(|s| &mut s.params.max_wire_temperature),
+        Var::MaxVoltage => Parameter(|s| &mut s.params.max_voltage),
+        Var::YieldStress => Parameter(|s| &mut s.params.yield_stress),
     }
 }
 
@@ -255,12 +261,7 @@ mod tests {
     /// writes under the same name (so `level[3].branch_length` is levels[1]).
     #[test]
     fn parameter_bindings_are_those_of_parameters_set() {
-        let own = [
-            "relative_tolerance",
-            "max_wire_temperature",
-            "max_voltage",
-            "yield_stress",
-        ];
+        let own = ["relative_tolerance"];
         let mut seen = 0;
         for var in Var::ALL {
             let name = var.spec().name;
@@ -270,6 +271,10 @@ mod tests {
             match binding(var) {
                 Binding::Parameter(slot) => *slot(&mut settings) = value,
                 Binding::Count(slot) => *slot(&mut settings) = value as u32,
+                Binding::LimitAction => {
+                    seen += 1;
+                    continue;
+                }
                 _ => continue,
             }
             seen += 1;

@@ -377,7 +377,16 @@ impl Actuator {
 
     /// The energy account since t = 0.
     pub fn energy(&self) -> EnergyBalance {
-        let xi = self.point_now().fraction.xi;
+        self.energy_at(self.point_now().fraction.xi)
+    }
+
+    /// [`Self::outputs`] and [`Self::energy`] from one evaluation of the model.
+    pub fn outputs_and_energy(&self) -> (Outputs, EnergyBalance) {
+        let p = self.point_now();
+        (self.outputs_of(&p), self.energy_at(p.fraction.xi))
+    }
+
+    fn energy_at(&self, xi: f64) -> EnergyBalance {
         EnergyBalance {
             electrical: self.state[slot::ELECTRICAL_ENERGY],
             convective: self.state[slot::CONVECTIVE_ENERGY],

@@ -71,6 +71,12 @@ pub struct Parameters {
     /// Levels 2..=N (index 0 is level 2): each holds level-(k−1) actuators
     /// in place of wires. Unused beyond `hierarchy_levels`.
     pub levels: [Level; MAX_LEVELS - 1],
+    /// Validity limit: yield strength of the wire (Pa), see [`super::limits`].
+    pub yield_stress: f64,
+    /// Validity limit: highest wire temperature (K).
+    pub max_wire_temperature: f64,
+    /// Validity limit: highest |voltage| (V).
+    pub max_voltage: f64,
 }
 
 /// Most hierarchy levels the model supports.
@@ -253,6 +259,9 @@ impl Parameters {
             ("martensite_finish", self.martensite_finish),
             ("austenite_resistivity", self.austenite_resistivity),
             ("martensite_resistivity", self.martensite_resistivity),
+            ("yield_stress", self.yield_stress),
+            ("max_wire_temperature", self.max_wire_temperature),
+            ("max_voltage", self.max_voltage),
         ];
         for (name, value) in strictly_positive {
             positive(name, value)?;

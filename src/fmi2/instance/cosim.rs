@@ -10,11 +10,14 @@ use crate::fmi2::types::*;
 impl Instance {
     /// fmi2DoStep. `noSetFMUStatePriorToCurrentPoint` needs no action: a
     /// state, once saved, is independent of the instance. fmi2Warning (the
-    /// step is done) when a ramped voltage crosses max_voltage in the step.
+    /// step is done) when a ramped voltage crosses max_voltage in the step,
+    /// or a state limit is crossed with `limit_action` = warn.
     pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
-        let (before, after) = self.sim.do_step(t, h)?;
+        let report = self.sim.do_step(t, h)?;
+        let (before, after) = report.branches;
         let warning = self.sim.voltage_warning();
         self.warn(warning);
+        self.warn(report.warning);
         if before != after {
             let now = self.sim.time;
             self.event(&format!(
@@ -93,11 +96,13 @@ impl Instance {
         Err(unavailable(kind, "fmi2Integer")?)
     }
 
-    /// fmi2GetBooleanStatus: fmi2Terminated is always false (a discarded
-    /// step can be retried from a saved state with a smaller step).
+    /// fmi2GetBooleanStatus: fmi2Terminated is true once a step was
+    /// discarded at a validity limit (`limit_action` = discard: no smaller
+    /// step cures it); after any other Discard false (a smaller step may
+    /// succeed).
     pub fn boolean_status(&mut self, kind: fmi2StatusKind) -> Outcome<bool> {
         match kind {
-            fmi2Terminated => Ok(false),
+            fmi2Terminated => Ok(self.sim.terminated),
             _ => Err(unavailable(kind, "fmi2Boolean")?),
         }
     }

@@ -1,0 +1,177 @@
+//! The model's validity envelope, checked in one place for the FMU, the
+//! CLI and the studies: the wire must not yield, overheat or push, and the
+//! voltage should stay within the range the lumped model was built for.
+//!
+//! The paper's model has no plasticity (eqs 1-2 are elastic), no radiation
+//! or shape-setting (eq 6 is a lumped convective balance) and no slack wire
+//! (eqs 10-11 assume the wire in tension). Beyond these limits its numbers
+//! stay finite but mean nothing; [`check`] says which were crossed.
+//!
+//! The slack wire is not modelled: a stress below zero (a load that pushes
+//! the arm, e.g. `load_force` = -300 N gives -53 MPa with Table 1) is
+//! reported as the limit [`Limit::Slack`].
+
+use super::actuator::Outputs;
+use super::params::{Parameters, KELVIN_OFFSET};
+
+/// One validity limit. Its bit in a [`LimitSet`] (and in the FMU's
+/// `limit_exceeded` output) is `1 << (limit as u8)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limit {
+    /// σ above `yield_stress`: the wire would deform plastically (bit 1).
+    Yield = 0,
+    /// T above `max_wire_temperature` (bit 2).
+    Overheat = 1,
+    /// σ below zero: a wire cannot push (bit 4).
+    Slack = 2,
+    /// |voltage| above `max_voltage` (bit 8).
+    Voltage = 3,
+}
+
+impl Limit {
+    /// Every limit, in bit order.
+    pub const ALL: [Limit; 4] = [Limit::Yield, Limit::Overheat, Limit::Slack, Limit::Voltage];
+
+    /// Its bit in a [`LimitSet`].
+    pub fn bit(self) -> u8 {
+        1 << (self as u8)
+    }
+
+    /// A short name, as the CLI and the sweep print it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Limit::Yield => "beyond yield",
+            Limit::Overheat => "overheated",
+            Limit::Slack => "slack wire",
+            Limit::Voltage => "over voltage",
+        }
+    }
+}
+
+/// A set of limits (a bit set, see [`Limit::bit`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct LimitSet(pub u8);
+
+impl LimitSet {
+    /// No limit.
+    pub const NONE: LimitSet = LimitSet(0);
+
+    /// Whether `limit` is in the set.
+    pub fn contains(self, limit: Limit) -> bool {
+        self.0 & limit.bit() != 0
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The set with `limit` added.
+    pub fn with(self, limit: Limit) -> LimitSet {
+        LimitSet(self.0 | limit.bit())
+    }
+
+    /// The union of both sets.
+    pub fn union(self, other: LimitSet) -> LimitSet {
+        LimitSet(self.0 | other.0)
+    }
+
+    /// The limits in `self` that are not in `before`.
+    pub fn newly(self, before: LimitSet) -> LimitSet {
+        LimitSet(self.0 & !before.0)
+    }
+
+    /// The limits of the set, in bit order.
+    pub fn iter(self) -> impl Iterator<Item = Limit> {
+        Limit::ALL.into_iter().filter(move |l| self.contains(*l))
+    }
+
+    /// The state limits (yield, overheat, slack): those of the model's
+    /// state, not of an input.
+    pub fn state_limits(self) -> LimitSet {
+        LimitSet(self.0 & !Limit::Voltage.bit())
+    }
+}
+
+/// The signed distances to each limit at one instant: each is positive
+/// inside the envelope and crosses zero at its limit (what Model Exchange
+/// uses as event indicators).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Indicators {
+    /// `yield_stress` − σ (Pa).
+    pub yield_margin: f64,
+    /// `max_wire_temperature` − T (K).
+    pub temperature_margin: f64,
+    /// σ (Pa): below zero the wire would push.
+    pub stress: f64,
+    /// `max_voltage` − |voltage| (V).
+    pub voltage_margin: f64,
+}
+
+impl Indicators {
+    /// The indicators of `y` at `voltage` for the limits in `p`.
+    pub fn of(p: &Parameters, y: &Outputs, voltage: f64) -> Self {
+        Self {
+            yield_margin: p.yield_stress - y.stress,
+            temperature_margin: p.max_wire_temperature - y.wire_temperature,
+            stress: y.stress,
+            voltage_margin: p.max_voltage - voltage.abs(),
+        }
+    }
+
+    /// The limits crossed (an indicator below zero). NaN counts as crossed,
+    /// so a non-finite state is never inside the envelope.
+    pub fn crossed(&self) -> LimitSet {
+        let pairs = [
+            (Limit::Yield, self.yield_margin),
+            (Limit::Overheat, self.temperature_margin),
+            (Limit::Slack, self.stress),
+            (Limit::Voltage, self.voltage_margin),
+        ];
+        pairs
+            .iter()
+            .filter(|(_, v)| !(*v >= 0.0))
+            .fold(LimitSet::NONE, |s, (l, _)| s.with(*l))
+    }
+}
+
+/// Whether |voltage| is above `max_voltage` (NaN counts as above).
+pub fn voltage_exceeded(p: &Parameters, voltage: f64) -> bool {
+    !(p.max_voltage - voltage.abs() >= 0.0)
+}
+
+/// The limits `y` (at `voltage`) crosses for the limits in `p`.
+pub fn check(p: &Parameters, y: &Outputs, voltage: f64) -> LimitSet {
+    Indicators::of(p, y, voltage).crossed()
+}
+
+/// What the crossing of `limit` means, with the value and the limit, e.g.
+/// "the wire stress 352.1 MPa is beyond yield_stress = 345.0 MPa: ...".
+pub fn describe(limit: Limit, p: &Parameters, y: &Outputs, voltage: f64) -> String {
+    match limit {
+        Limit::Yield => format!(
+            "the wire stress {:.1} MPa is beyond yield_stress = {:.1} MPa: the wire would \
+             deform plastically, which the model does not describe",
+            y.stress / 1e6,
+            p.yield_stress / 1e6
+        ),
+        Limit::Overheat => format!(
+            "the wire temperature {:.1} K ({:.1} degC) is above max_wire_temperature = {} K \
+             ({:.1} degC)",
+            y.wire_temperature,
+            y.wire_temperature - KELVIN_OFFSET,
+            p.max_wire_temperature,
+            p.max_wire_temperature - KELVIN_OFFSET
+        ),
+        Limit::Slack => format!(
+            "the wire stress {:.1} MPa is below zero: a wire cannot push (the load pushes \
+             the arm harder than the spring preload); the model has no slack wire",
+            y.stress / 1e6
+        ),
+        Limit::Voltage => format!(
+            "|voltage| = {} V is above max_voltage = {} V, the limit of the model's validity",
+            voltage.abs(),
+            p.max_voltage
+        ),
+    }
+}
