@@ -5,14 +5,16 @@
 //! - |voltage| above `max_voltage` (15 V): applied, fmi2Warning once per
 //!   crossing (its sign does not matter: Joule heating is V²/R);
 //! - wire temperature above `max_wire_temperature` (200 °C) at a step's end:
-//!   fmi2Discard, the instance stays at the step's start;
-//! - |stress| above `yield_stress` (345 MPa) at a step's end: the same.
+//!   with `limit_action` = discard fmi2Discard, the instance stays at the
+//!   step's start and fmi2Terminated is true; with warn (the default)
+//!   fmi2Warning once per crossing and `limit_exceeded` shows it;
+//! - stress above `yield_stress` (345 MPa) or below zero: the same.
 
 mod fmi_support;
 
 use fmi2_importer::{Instance, Status};
 use fmi_support::*;
-use sma_actuator::fmi2::types::fmi2LastSuccessfulTime;
+use sma_actuator::fmi2::types::{fmi2LastSuccessfulTime, fmi2Terminated};
 use sma_actuator::fmi2::variables::{vr, VARIABLES};
 
 /// Every Real variable's value reference.
@@ -141,6 +143,7 @@ fn max_voltage_is_a_parameter_and_must_be_positive() {
 #[test]
 fn over_temperature_discard_names_the_temperature_and_the_limit() {
     let mut i = initializing("hot");
+    assert_eq!(i.set_integer(&[vr::LIMIT_ACTION], &[2]), Status::Ok);
     assert_eq!(
         i.set_real(&[vr::MAX_WIRE_TEMPERATURE], &[330.0]),
         Status::Ok
@@ -152,16 +155,17 @@ fn over_temperature_discard_names_the_temperature_and_the_limit() {
     assert_eq!(i.do_step(1.0, 5.0, false), Status::Discard);
     let m = i.last_message().unwrap();
     for part in [
-        "the wire temperature would reach ",
+        "at t = 6 s the wire temperature ",
         " K (",
-        "degC) at t = 6 s",
-        "above max_wire_temperature = 330 K (56.9 degC)",
-        "the instance stays at t = 1 s",
+        "degC) is above max_wire_temperature = 330 K (56.9 degC)",
+        "limit_action = discard: the instance stays at t = 1 s",
     ] {
         assert!(m.contains(part), "`{m}` lacks `{part}`");
     }
     assert_eq!(i.get_real(&all_reals()).unwrap(), before, "at the start");
     assert_eq!(i.get_real_status(fmi2LastSuccessfulTime), Ok(1.0));
+    assert_eq!(i.get_boolean_status(fmi2Terminated), Ok(true));
+    assert_eq!(i.get_integer(&[vr::LIMIT_EXCEEDED]), Ok(vec![2]));
 }
 
 #[test]
@@ -169,6 +173,7 @@ fn stress_beyond_yield_is_discarded_and_the_instance_stays() {
     // 7 V pulls the stress from 26 MPa to about 100 MPa: a 60 MPa yield
     // strength is crossed on the way.
     let mut i = initializing("yield");
+    assert_eq!(i.set_integer(&[vr::LIMIT_ACTION], &[2]), Status::Ok);
     assert_eq!(i.set_real(&[vr::YIELD_STRESS], &[60e6]), Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
     assert_eq!(i.set_real(&[vr::VOLTAGE], &[7.0]), Status::Ok);
@@ -186,9 +191,8 @@ fn stress_beyond_yield_is_discarded_and_the_instance_stays() {
     assert_eq!(status, Status::Discard);
     let m = i.last_message().unwrap();
     for part in [
-        "the wire stress would reach ",
-        "MPa) at t = ",
-        "beyond yield_stress = 60000000 Pa (60.0 MPa)",
+        "the wire stress ",
+        " MPa is beyond yield_stress = 60000000 Pa (60.0 MPa)",
         "the instance stays at t = ",
     ] {
         assert!(m.contains(part), "`{m}` lacks `{part}`");
@@ -212,7 +216,9 @@ fn stress_beyond_yield_is_discarded_and_the_instance_stays() {
 fn a_load_beyond_yield_warns_at_once_and_the_next_step_is_discarded() {
     // The wire takes a load step up elastically at once: 100 N adds about
     // 27 MPa to the 26 MPa preload, 3 kN gives about 840 MPa.
-    let mut i = ready("load");
+    let mut i = initializing("load");
+    assert_eq!(i.set_integer(&[vr::LIMIT_ACTION], &[2]), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Ok);
     assert_eq!(i.set_real(&[vr::LOAD_FORCE], &[100.0]), Status::Ok);
     assert_eq!(i.do_step(0.0, 0.1, false), Status::Ok);
     assert_eq!(i.set_real(&[vr::LOAD_FORCE], &[3000.0]), Status::Warning);
@@ -224,6 +230,64 @@ fn a_load_beyond_yield_warns_at_once_and_the_next_step_is_discarded() {
     assert!(i.get_real(&[vr::STRESS]).unwrap()[0] > 345e6);
     assert_eq!(i.do_step(0.1, 0.1, false), Status::Discard);
     assert_last(&i, Status::Discard, &["beyond yield_stress = 345000000 Pa"]);
+}
+
+#[test]
+fn warn_is_the_default_the_run_goes_on_and_limit_exceeded_shows_it() {
+    // Table 1 at a steady 15 V crosses 345 MPa after about 2.3 s.
+    let mut i = ready("warn");
+    assert_eq!(i.get_integer(&[vr::LIMIT_ACTION]), Ok(vec![1]));
+    assert_eq!(i.set_real(&[vr::VOLTAGE], &[14.0]), Status::Ok);
+    let mut statuses = Vec::new();
+    let mut exceeded = Vec::new();
+    for k in 0..40 {
+        statuses.push(i.do_step(f64::from(k) * 0.25, 0.25, false));
+        exceeded.push(i.get_integer(&[vr::LIMIT_EXCEEDED]).unwrap()[0]);
+    }
+    let first = exceeded
+        .iter()
+        .position(|&e| e & 1 != 0)
+        .expect("yield crossed");
+    assert!(exceeded[..first].iter().all(|&e| e == 0), "{exceeded:?}");
+    assert_eq!(statuses[first], Status::Warning, "the crossing warns");
+    assert!(statuses[..first].iter().all(|&s| s == Status::Ok));
+    // Once per crossing: later steps beyond the same limit are quiet
+    // unless another limit is crossed.
+    let more = statuses[first + 1..]
+        .iter()
+        .filter(|&&s| s == Status::Warning);
+    assert!(more.count() <= 1, "{statuses:?}");
+    assert!(i.get_real(&[vr::STRESS]).unwrap()[0] > 345e6);
+    let w = last_warning(&i);
+    assert!(w.contains("limit_action = warn"), "{w}");
+    assert_eq!(i.get_boolean_status(fmi2Terminated), Ok(false));
+    assert_eq!(i.get_real_status(fmi2LastSuccessfulTime), Ok(10.0));
+}
+
+#[test]
+fn a_pushing_load_is_the_slack_limit() {
+    // -300 N pushes the arm: the wire stress would be about -53 MPa.
+    let mut i = ready("slack");
+    assert_eq!(i.set_real(&[vr::LOAD_FORCE], &[-300.0]), Status::Warning);
+    assert!(last_warning(&i).contains("a wire cannot push"));
+    assert_eq!(i.do_step(0.0, 0.1, false), Status::Warning);
+    assert_eq!(i.get_integer(&[vr::LIMIT_EXCEEDED]), Ok(vec![4]));
+    assert_eq!(i.do_step(0.1, 0.1, false), Status::Ok, "warned once");
+    assert_eq!(i.get_integer(&[vr::LIMIT_EXCEEDED]), Ok(vec![4]));
+    assert_eq!(i.set_real(&[vr::LOAD_FORCE], &[0.0]), Status::Ok);
+    assert_eq!(i.do_step(0.2, 0.1, false), Status::Ok);
+    assert_eq!(i.get_integer(&[vr::LIMIT_EXCEEDED]), Ok(vec![0]));
+}
+
+#[test]
+fn limit_action_takes_only_its_items() {
+    let mut i = initializing("action");
+    assert_eq!(i.set_integer(&[vr::LIMIT_ACTION], &[3]), Status::Error);
+    assert_last(
+        &i,
+        Status::Error,
+        &["`limit_action` must be 1 (warn) or 2 (discard), got 3"],
+    );
 }
 
 #[test]

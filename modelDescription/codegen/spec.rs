@@ -326,7 +326,10 @@ impl Interface {
     /// An Enumeration: a declared type that exists, no unit, not
     /// continuous, a start that is one of its items.
     fn check_enumeration(&self, v: &Variable) -> Result<(), String> {
-        let name = v.declared_type.as_deref().ok_or("an Enumeration needs a declared_type")?;
+        let name = v
+            .declared_type
+            .as_deref()
+            .ok_or("an Enumeration needs a declared_type")?;
         let t = self
             .type_definitions
             .iter()

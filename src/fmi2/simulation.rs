@@ -141,10 +141,9 @@ impl Simulation {
                 let v = self.values(values)?;
                 value(&v.outputs, &v.energy)
             }
-            Binding::Branch
-            | Binding::Count(_)
-            | Binding::LimitExceeded
-            | Binding::LimitAction => unreachable!("Integer variables"),
+            Binding::Branch | Binding::Count(_) | Binding::LimitExceeded | Binding::LimitAction => {
+                unreachable!("Integer variables")
+            }
         })
     }
 

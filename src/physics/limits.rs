@@ -150,9 +150,10 @@ pub fn check(p: &Parameters, y: &Outputs, voltage: f64) -> LimitSet {
 pub fn describe(limit: Limit, p: &Parameters, y: &Outputs, voltage: f64) -> String {
     match limit {
         Limit::Yield => format!(
-            "the wire stress {:.1} MPa is beyond yield_stress = {:.1} MPa: the wire would \
-             deform plastically, which the model does not describe",
+            "the wire stress {:.1} MPa is beyond yield_stress = {} Pa ({:.1} MPa): the wire \
+             would deform plastically, which the model does not describe",
             y.stress / 1e6,
+            p.yield_stress,
             p.yield_stress / 1e6
         ),
         Limit::Overheat => format!(

@@ -1,15 +1,19 @@
 //! One run of a protocol reduced to the figures the studies compare: peak
 //! force, stroke and temperature over all cycles, and whether the run is
-//! usable (it finished and the wire stayed below the overheating limit).
+//! usable: it finished and stayed within the model's validity limits
+//! (physics::limits, the guard the FMU and the CLI use: the wire below
+//! `max_wire_temperature`, its stress below `yield_stress`).
 
+use sma_actuator::physics::limits::{self, Limit, LimitSet};
 use sma_actuator::physics::{Actuator, ModelError, Parameters, KELVIN_OFFSET};
 use sma_actuator::protocol::{self, Protocol, Summary};
 use sma_actuator::solver::SolverConfig;
 
-/// The wire temperature above which a sample counts as failed (K): 200 °C,
-/// over a hundred kelvin past A_f (87.5 °C). A design that gets there is
-/// burning power the transformation no longer needs, and the model's
-/// Table 1 material data were not meant for it.
+/// The wire temperature above which a sample counts as overheated (K):
+/// 200 °C, over a hundred kelvin past A_f (87.5 °C), Table 1's
+/// `max_wire_temperature` (the limit the guard applies is the parameter).
+/// A design that gets there is burning power the transformation no longer
+/// needs, and the model's Table 1 material data were not meant for it.
 pub const OVERHEAT_LIMIT: f64 = 200.0 + KELVIN_OFFSET;
 
 /// Peaks over every cycle of a run, sampled on the protocol's output grid
@@ -23,6 +27,8 @@ pub struct Peaks {
     pub stroke: f64,
     /// Largest wire temperature T (K).
     pub temperature: f64,
+    /// Largest wire stress σ (Pa).
+    pub stress: f64,
     /// Current at t = 0 under the first pulse, wire fully martensite (A).
     pub current: f64,
 }
@@ -30,10 +36,13 @@ pub struct Peaks {
 /// Whether a run can be used.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Status {
-    /// Finished, and the wire stayed at or below [`OVERHEAT_LIMIT`].
+    /// Finished within every validity limit.
     Ok,
-    /// Finished, but the wire went above [`OVERHEAT_LIMIT`].
+    /// Finished, but the wire went above `max_wire_temperature`.
     Overheated,
+    /// Finished below `max_wire_temperature`, but the stress went beyond
+    /// `yield_stress` (or below zero): the elastic model does not hold.
+    BeyondYield,
     /// The model stopped; `kind` groups the reasons for counting.
     Failed { kind: &'static str, detail: String },
 }
@@ -45,20 +54,28 @@ impl Status {
     }
 
     /// The outcome as a number for CSV files (fmpy's `read_csv` reads only
-    /// numbers): 0 ok, 1 overheating, 2 the model stopped.
+    /// numbers): 0 ok, 1 overheating, 2 the model stopped, 3 beyond yield.
     pub fn code(&self) -> u8 {
         match self {
             Status::Ok => 0,
             Status::Overheated => 1,
             Status::Failed { .. } => 2,
+            Status::BeyondYield => 3,
         }
     }
 
-    /// A short class of the outcome: "ok", "overheating", or the error kind.
+    /// True when the run finished (whatever limit it crossed).
+    pub fn finished(&self) -> bool {
+        !matches!(self, Status::Failed { .. })
+    }
+
+    /// A short class of the outcome: "ok", "overheating", "beyond yield",
+    /// or the error kind.
     pub fn kind(&self) -> &'static str {
         match self {
             Status::Ok => "ok",
             Status::Overheated => "overheating",
+            Status::BeyondYield => "beyond yield",
             Status::Failed { kind, .. } => kind,
         }
     }
@@ -73,6 +90,9 @@ impl std::fmt::Display for Status {
                 "failed: overheating (wire above {} °C)",
                 OVERHEAT_LIMIT - KELVIN_OFFSET
             ),
+            Status::BeyondYield => {
+                f.write_str("beyond yield (the wire stress passed yield_stress)")
+            }
             Status::Failed { detail, .. } => write!(f, "failed: {detail}"),
         }
     }
@@ -102,6 +122,7 @@ pub fn solver_config(rtol: f64) -> SolverConfig {
 pub fn evaluate(params: &Parameters, protocol: &Protocol, rtol: f64) -> Evaluation {
     let mut summary = Summary::new(*protocol);
     let mut current = f64::NAN;
+    let mut crossed = LimitSet::NONE;
     let result = Actuator::new(*params, solver_config(rtol)).and_then(|mut actuator| {
         protocol::run(
             &mut actuator,
@@ -112,6 +133,7 @@ pub fn evaluate(params: &Parameters, protocol: &Protocol, rtol: f64) -> Evaluati
                 if current.is_nan() {
                     current = s.outputs.current;
                 }
+                crossed = crossed.union(limits::check(params, &s.outputs, s.voltage));
                 summary.add(s);
             },
         )
@@ -119,7 +141,10 @@ pub fn evaluate(params: &Parameters, protocol: &Protocol, rtol: f64) -> Evaluati
     let peaks = peaks_of(&summary, current);
     let status = match result {
         Err(e) => failure(&e),
-        Ok(()) if peaks.temperature > OVERHEAT_LIMIT => Status::Overheated,
+        Ok(()) if crossed.contains(Limit::Overheat) => Status::Overheated,
+        Ok(()) if crossed.contains(Limit::Yield) || crossed.contains(Limit::Slack) => {
+            Status::BeyondYield
+        }
         Ok(()) => Status::Ok,
     };
     Evaluation { peaks, status }
@@ -133,6 +158,7 @@ fn peaks_of(summary: &Summary, current: f64) -> Peaks {
         force: max(|c| c.peak_force),
         stroke: max(|c| c.peak_stroke),
         temperature: max(|c| c.peak_temperature),
+        stress: max(|c| c.peak_stress),
         current,
     }
 }

@@ -193,16 +193,38 @@ pub fn run_sweep(config: &SweepConfig, on_done: impl Fn() + Sync) -> Vec<SweepSa
         .collect()
 }
 
-/// Spearman's ρ of each factor with the peak force over the ok samples, in
-/// [`FACTORS`] order (`None` where undefined, e.g. fewer than two ok samples).
-pub fn correlations(samples: &[SweepSample]) -> [Option<f64>; FACTOR_COUNT] {
-    let ok: Vec<&SweepSample> = samples
-        .iter()
-        .filter(|s| s.evaluation.status.is_ok())
-        .collect();
-    let force: Vec<f64> = ok.iter().map(|s| s.evaluation.peaks.force).collect();
+/// Spearman's ρ of each factor with the peak force over the samples
+/// `which` selects (see [`Sample::valid`], [`Sample::finished`]), in
+/// [`FACTORS`] order (`None` where undefined, e.g. fewer than two samples).
+pub fn correlations_over(
+    samples: &[SweepSample],
+    which: fn(&SweepSample) -> bool,
+) -> [Option<f64>; FACTOR_COUNT] {
+    let chosen: Vec<&SweepSample> = samples.iter().filter(|s| which(s)).collect();
+    let force: Vec<f64> = chosen.iter().map(|s| s.evaluation.peaks.force).collect();
     std::array::from_fn(|d| {
-        let x: Vec<f64> = ok.iter().map(|s| s.values[d]).collect();
+        let x: Vec<f64> = chosen.iter().map(|s| s.values[d]).collect();
         spearman(&x, &force)
     })
+}
+
+/// Spearman's ρ over the valid samples (finished within every limit).
+pub fn correlations(samples: &[SweepSample]) -> [Option<f64>; FACTOR_COUNT] {
+    correlations_over(samples, Sample::valid)
+}
+
+/// Which samples a correlation takes.
+pub struct Sample;
+
+impl Sample {
+    /// Finished within every validity limit (status ok).
+    pub fn valid(s: &SweepSample) -> bool {
+        s.evaluation.status.is_ok()
+    }
+
+    /// Finished, whatever limit it crossed: all samples with a peak force,
+    /// as the paper correlates them.
+    pub fn finished(s: &SweepSample) -> bool {
+        s.evaluation.status.finished()
+    }
 }

@@ -7,7 +7,9 @@ use super::files::{number, write_csv};
 use super::maps::{DesignMap, PAIRS};
 use super::plots::{heat_map, tornado, Bar};
 use super::sampling::Design;
-use super::sweep::{correlations, run_sweep, SweepConfig, SweepSample, FACTORS, FACTOR_COUNT};
+use super::sweep::{
+    correlations_over, run_sweep, Sample, SweepConfig, SweepSample, FACTORS, FACTOR_COUNT,
+};
 use indicatif::{ProgressBar, ProgressStyle};
 use sma_actuator::physics::KELVIN_OFFSET;
 use std::collections::BTreeMap;
@@ -77,9 +79,10 @@ pub fn run_sweep_command(args: &SweepArgs) -> Result<(), String> {
     let samples = run_in_pool(&config, args.threads)?;
     let wall = started.elapsed().as_secs_f64();
     print_header(&config, &samples, wall);
-    let rho = correlations(&samples);
-    print_correlations(&rho);
-    write_outputs(&args.out_dir, &samples, &rho)
+    let all = correlations_over(&samples, Sample::finished);
+    let valid = correlations_over(&samples, Sample::valid);
+    print_correlations(&all, &valid);
+    write_outputs(&args.out_dir, &samples, &all)
 }
 
 /// Runs the sweep on a pool of `threads` workers (0: rayon's default, one
@@ -139,24 +142,35 @@ fn print_header(config: &SweepConfig, samples: &[SweepSample], wall: f64) {
     }
     let counts: Vec<String> = tally.iter().map(|(k, n)| format!("{k}: {n}")).collect();
     println!(
-        "outcomes: {} (overheating: wire above {} °C; failed samples are left out of the correlations)",
+        "outcomes: {} (the validity limits of physics::limits at Table 1's values: overheating \
+         = wire above {} °C, beyond yield = stress above {} MPa; failed samples are left out of \
+         the correlations)",
         counts.join(", "),
-        super::OVERHEAT_LIMIT - KELVIN_OFFSET
+        super::OVERHEAT_LIMIT - KELVIN_OFFSET,
+        sma_actuator::physics::Parameters::table1().yield_stress / 1e6
     );
 }
 
-fn print_correlations(rho: &[Option<f64>; FACTOR_COUNT]) {
+/// Spearman's ρ over all finished samples (the paper's way: every sample
+/// with a peak force) and over the valid ones (within every limit).
+fn print_correlations(all: &[Option<f64>; FACTOR_COUNT], valid: &[Option<f64>; FACTOR_COUNT]) {
     println!();
     println!(
-        "{:<8} {:>12}  {:<22} sign agrees",
-        "factor", "Spearman rho", "paper (Fig. 6a)"
+        "{:<8} {:>10} {:>10}  {:<22} sign agrees (all, valid)",
+        "factor", "rho all", "rho valid", "paper (Fig. 6a)"
     );
-    for ((f, r), paper) in FACTORS.iter().zip(rho).zip(PAPER_FINDINGS) {
-        let (value, agrees) = match r {
-            Some(r) => (format!("{r:+.3}"), yes_no(r.signum() == f.paper_sign)),
-            None => ("undefined".into(), "-"),
-        };
-        println!("{:<8} {:>12}  {:<22} {agrees}", f.symbol, value, paper);
+    let show = |r: &Option<f64>| r.map_or("undefined".into(), |r| format!("{r:+.3}"));
+    for (((f, a), v), paper) in FACTORS.iter().zip(all).zip(valid).zip(PAPER_FINDINGS) {
+        let agrees = |r: &Option<f64>| r.map_or("-", |r| yes_no(r.signum() == f.paper_sign));
+        println!(
+            "{:<8} {:>10} {:>10}  {:<22} {}, {}",
+            f.symbol,
+            show(a),
+            show(v),
+            paper,
+            agrees(a),
+            agrees(v)
+        );
     }
     println!();
 }
@@ -190,7 +204,10 @@ fn write_outputs(
         })
         .collect();
     let path = dir.join("sweep_tornado.png");
-    let title = format!("Peak force sensitivity ({} ok samples)", ok_count(samples));
+    let title = format!(
+        "Peak force sensitivity ({} finished samples)",
+        samples.iter().filter(|s| Sample::finished(s)).count()
+    );
     tornado(&path, &title, &bars)?;
     println!("wrote {}", path.display());
     for (x, y, stem) in PAIRS {
@@ -205,15 +222,8 @@ fn write_outputs(
     Ok(())
 }
 
-fn ok_count(samples: &[SweepSample]) -> usize {
-    samples
-        .iter()
-        .filter(|s| s.evaluation.status.is_ok())
-        .count()
-}
-
 /// The CSV columns: the factors in display units, then the run's figures.
-const HEADER: [&str; 11] = [
+const HEADER: [&str; 12] = [
     "sample",
     "voltage_V",
     "wire_length_mm",
@@ -225,6 +235,7 @@ const HEADER: [&str; 11] = [
     "peak_stroke_um",
     "peak_temperature_degC",
     "status_code",
+    "peak_stress_MPa",
 ];
 
 fn csv_row((i, s): (usize, &SweepSample)) -> Vec<String> {
@@ -241,12 +252,14 @@ fn csv_row((i, s): (usize, &SweepSample)) -> Vec<String> {
         number(k.stroke * 1e6),
         number(k.temperature - KELVIN_OFFSET),
         s.evaluation.status.code().to_string(),
+        number(k.stress / 1e6),
     ]);
     row
 }
 
 /// The reason of every sample that did not finish ok, one line each: the CSV
-/// carries only the numeric `status_code` (0 ok, 1 overheating, 2 failed).
+/// carries only the numeric `status_code` (0 ok, 1 overheating, 2 failed,
+/// 3 beyond yield).
 fn write_failures(path: &Path, samples: &[SweepSample]) -> Result<(), String> {
     let text: String = samples
         .iter()

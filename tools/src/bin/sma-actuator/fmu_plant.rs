@@ -73,7 +73,7 @@ pub struct Fmu {
 impl Fmu {
     /// Extracts and loads the `.fmu`, instantiates it, sets `params` (and the
     /// tolerance) and initializes it at t = 0.
-    pub fn load(fmu: &Path, params: &Parameters, rtol: f64) -> Res<Self> {
+    pub fn load(fmu: &Path, params: &Parameters, rtol: f64, limit_action: i32) -> Res<Self> {
         check_guid(fmu)?;
         let dir = TempDir::new()?;
         let so = package::extract_binary(fmu, &dir.0)?;
@@ -98,14 +98,14 @@ impl Fmu {
             source: fmu.to_path_buf(),
             _dir: dir,
         };
-        plant.initialize(params, rtol)?;
+        plant.initialize(params, rtol, limit_action)?;
         Ok(plant)
     }
 
     /// Parameters in the instantiated state; the ambient temperature, an
     /// input of the FMU whose value at initialization is the initial wire
     /// temperature, in initialization mode; then on to t = 0.
-    fn initialize(&mut self, params: &Parameters, rtol: f64) -> Res<()> {
+    fn initialize(&mut self, params: &Parameters, rtol: f64, limit_action: i32) -> Res<()> {
         let reals = params.reals();
         let (inputs, parameters): (Vec<_>, Vec<_>) = reals
             .iter()
@@ -114,6 +114,10 @@ impl Fmu {
         let branches = i32::try_from(params.branches)?;
         let status = self.instance.set_integer(&[vr("branches")?], &[branches]);
         self.check(status, "fmi2SetInteger(branches)")?;
+        let status = self
+            .instance
+            .set_integer(&[vr("limit_action")?], &[limit_action]);
+        self.check(status, "fmi2SetInteger(limit_action)")?;
         self.set_reals(&[&("relative_tolerance", rtol)])?;
         let status = self.instance.setup_experiment(None, 0.0, None);
         self.check(status, "fmi2SetupExperiment")?;

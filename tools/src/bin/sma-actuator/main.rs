@@ -4,6 +4,7 @@
 
 mod csv_out;
 mod fmu_plant;
+mod guard;
 mod package_cmd;
 mod panels;
 mod params;

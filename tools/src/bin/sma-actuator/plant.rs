@@ -1,6 +1,7 @@
 //! What `simulate` drives: the native physics or an FMU, behind one trait,
 //! stepped by one loop so that both see exactly the same calls.
 
+use crate::guard::Guard;
 use sma_actuator::physics::{Actuator, Inputs, Outputs, Parameters};
 use sma_actuator::protocol::{Protocol, Sample};
 use sma_actuator::solver::SolverConfig;
@@ -25,7 +26,9 @@ pub trait Plant {
 /// included) set the voltage the protocol applies from there on, record
 /// the outputs, then advance to the next point. The switch times are
 /// grid points, so each voltage jump falls exactly on a communication point.
-pub fn run(plant: &mut dyn Plant, protocol: &Protocol) -> Res<Vec<Sample>> {
+/// Every sample passes `guard` (the validity limits); a sample it refuses
+/// ends the run before it.
+pub fn run(plant: &mut dyn Plant, protocol: &Protocol, guard: &mut Guard) -> Res<Vec<Sample>> {
     let grid = protocol.grid();
     let mut samples = Vec::with_capacity(grid.len());
     for (i, &t) in grid.iter().enumerate() {
@@ -34,11 +37,15 @@ pub fn run(plant: &mut dyn Plant, protocol: &Protocol) -> Res<Vec<Sample>> {
         }
         let voltage = protocol.voltage_at(t);
         plant.set_voltage(voltage)?;
-        samples.push(Sample {
+        let sample = Sample {
             time: t,
             voltage,
             outputs: plant.outputs()?,
-        });
+        };
+        if !guard.accept(&sample) {
+            break;
+        }
+        samples.push(sample);
     }
     Ok(samples)
 }

@@ -1,6 +1,7 @@
 //! `sma-actuator simulate`: run a pulsed-voltage protocol, print the
 //! per-cycle table, write the CSV and the plot.
 
+use crate::guard::{Guard, LimitAction};
 use crate::plant::{self, Native, Plant};
 use crate::{csv_out, fmu_plant, panels, params, plot, table};
 use clap::Args;
@@ -55,6 +56,12 @@ pub struct SimulateArgs {
     /// native physics.
     #[arg(long, value_name = "PATH")]
     pub fmu: Option<PathBuf>,
+    /// At a validity limit (yield_stress, max_wire_temperature, stress
+    /// below zero; max_voltage only warns): warn names it once per crossing
+    /// and goes on; discard stops at the last point within the limits,
+    /// writes what ran and exits with an error. As the FMU's limit_action.
+    #[arg(long, value_enum, default_value_t = LimitAction::Warn)]
+    pub limit_action: LimitAction,
 }
 
 impl SimulateArgs {
@@ -85,11 +92,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
             path,
             &set.params,
             args.relative_tolerance,
+            args.limit_action.fmi_value(),
         )?),
         None => Box::new(Native::new(set.params, config)?),
     };
     let started = std::time::Instant::now();
-    let samples = plant::run(plant.as_mut(), &protocol)?;
+    let mut guard = Guard::new(set.params, args.limit_action);
+    let samples = plant::run(plant.as_mut(), &protocol, &mut guard)?;
     let elapsed = started.elapsed();
     print_header(&set.name, &protocol, &samples);
     println!(
@@ -99,9 +108,19 @@ pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
         elapsed.as_secs_f64()
     );
     print_table(&protocol, &samples);
+    if let Some(line) = guard.summary() {
+        println!("{line}\n");
+    }
     write_csv(&args.csv, &samples)?;
     write_plot(&args.plot, &set.name, &protocol, &samples)?;
-    Ok(())
+    match guard.stopped {
+        Some(why) => Err(format!(
+            "--limit-action discard: the run stopped {why}; the files hold the run up to the \
+             last point within the limits"
+        )
+        .into()),
+        None => Ok(()),
+    }
 }
 
 /// The parameter set and the electrical operating point at t = 0 (ξ = 1).
