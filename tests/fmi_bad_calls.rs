@@ -363,6 +363,7 @@ fn setup_experiment_arguments() {
 #[test]
 fn over_temperature_discards_and_keeps_the_last_successful_time() {
     let mut i = initializing("hot");
+    assert_eq!(i.set_integer(&[vr::LIMIT_ACTION], &[2]), Status::Ok);
     assert_eq!(
         i.set_real(&[vr::MAX_WIRE_TEMPERATURE], &[320.0]),
         Status::Ok
@@ -385,7 +386,8 @@ fn over_temperature_discards_and_keeps_the_last_successful_time() {
     );
     assert_eq!(i.messages().last().unwrap().category, "logStatusDiscard");
     assert_eq!(i.get_real_status(fmi2LastSuccessfulTime), Ok(t));
-    assert_eq!(i.get_boolean_status(fmi2Terminated), Ok(false));
+    // limit_action = discard: no smaller step cures a limit.
+    assert_eq!(i.get_boolean_status(fmi2Terminated), Ok(true));
     assert!(i.get_real(&[vr::WIRE_TEMPERATURE]).unwrap()[0] <= 320.0);
     assert_eq!(
         i.do_step(t, 0.5, false),

@@ -121,8 +121,8 @@ fn garbage_truncated_and_foreign_bytes_are_rejected() {
     longer.push(b' ');
     rejects(&longer, "the header says");
     let mut version = good.clone();
-    version[8] = 2;
-    rejects(&version, "format version 2");
+    version[8] = 3;
+    rejects(&version, "format version 3");
     let mut foreign = good.clone();
     foreign[12] ^= 1;
     rejects(&foreign, "another interface");

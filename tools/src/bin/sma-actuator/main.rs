@@ -3,6 +3,7 @@
 //! paper's two studies (their commands live in `sma_actuator_tools::studies`).
 
 mod csv_out;
+mod envelope;
 mod fmu_plant;
 mod guard;
 mod package_cmd;
@@ -40,6 +41,10 @@ enum Command {
     /// Run the N-level hierarchy study of the paper's Fig. 7: peak force
     /// and stroke for N = 1..5 beside the paper's figures, CSV and PNG.
     Hierarchy(studies::HierarchyArgs),
+    /// The validity envelope: peak and final stress and temperature for
+    /// steady voltages and duty cycles, and which limit each run crosses
+    /// when (the README's envelope table).
+    Envelope(envelope::EnvelopeArgs),
 }
 
 fn main() -> ExitCode {
@@ -55,6 +60,7 @@ fn main() -> ExitCode {
         Command::Package(args) => package_cmd::run(args),
         Command::Sweep(args) => studies::run_sweep_command(args).map_err(Into::into),
         Command::Hierarchy(args) => studies::run_hierarchy_command(args).map_err(Into::into),
+        Command::Envelope(args) => envelope::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
