@@ -108,3 +108,23 @@ fn the_command_writes_every_sample_and_the_figures() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_run_beyond_yield_is_its_own_status() {
+    // The paper's run peaks at 145 MPa and 98.6 degC: a 100 MPa yield
+    // strength is crossed, the temperature limit is not.
+    let mut p = Parameters::table1();
+    p.yield_stress = 100e6;
+    let protocol = Protocol {
+        output_step: 0.1,
+        ..Protocol::default()
+    };
+    let e = evaluate(&p, &protocol, 1e-6);
+    assert_eq!(e.status, Status::BeyondYield);
+    assert_eq!((e.status.code(), e.status.kind()), (3, "beyond yield"));
+    assert!(e.peaks.stress > 100e6 && e.peaks.temperature < OVERHEAT_LIMIT);
+    assert_eq!(
+        evaluate(&Parameters::table1(), &protocol, 1e-6).status,
+        Status::Ok
+    );
+}
