@@ -209,6 +209,7 @@ def evaluate_chunk(fmu_bytes, digest, chunk, rtol, step):
                         instanceName=f"sample{index}")
         fmu.instantiate()
         peaks = [-math.inf] * 3
+        crossed = 0
         status = "ok"
         try:
             fmu.setupExperiment(startTime=0.0)
@@ -219,13 +220,10 @@ def evaluate_chunk(fmu_bytes, digest, chunk, rtol, step):
                 else:
                     fmu.setReal([vr[key]], [v])
             fmu.setReal([vr["relative_tolerance"]], [rtol])
-            # The native sweep runs to the end and calls a sample above the
-            # overheating limit failed afterwards; do the same, instead of
-            # letting the FMU's own guards discard the step. The native sweep
-            # does not stop at the yield stress either (the paper's Fig. 6
-            # space reaches beyond it), so lift that guard too.
-            fmu.setReal([vr["max_wire_temperature"]], [10000.0])
-            fmu.setReal([vr["yield_stress"]], [1e15])
+            # As the native sweep, run to the end and judge the sample by the
+            # FMU's own validity guard: limit_action = warn (the default)
+            # lets the run go on, limit_exceeded says which limit each step
+            # passed (1 yield, 2 temperature, 4 stress below zero).
             fmu.enterInitializationMode()
             fmu.exitInitializationMode()
             for i, t in enumerate(grid):
@@ -234,8 +232,11 @@ def evaluate_chunk(fmu_bytes, digest, chunk, rtol, step):
                                communicationStepSize=t - grid[i - 1])
                 fmu.setReal([vr["voltage"]], [voltage_at(volts, t)])
                 peaks = [max(p, o) for p, o in zip(peaks, fmu.getReal(outputs))]
-            if peaks[2] > OVERHEAT_LIMIT:
+                crossed |= fmu.getInteger([vr["limit_exceeded"]])[0]
+            if crossed & 2:
                 status = f"failed: overheating (wire above {OVERHEAT_LIMIT - KELVIN:g} degC)"
+            elif crossed & (1 | 4):
+                status = "failed: beyond yield (the wire stress passed yield_stress)"
         except FMICallException as e:
             status = f"failed: {e}"
         finally:

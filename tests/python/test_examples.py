@@ -103,9 +103,12 @@ def native_sweep(fmu, tmp_path_factory):
                   "--out-dir", out])
     printed = {}
     for line in stdout.splitlines():
-        m = re.match(r"^(V_in|l0|alpha|K_x|n|h_T)\s+([+-]\d+\.\d+|undefined)\s", line)
+        # The columns: rho over all finished samples, rho over the valid
+        # ones (status ok), which is what the Dask script computes.
+        num = r"([+-]\d+\.\d+|undefined)"
+        m = re.match(rf"^(V_in|l0|alpha|K_x|n|h_T)\s+{num}\s+{num}\s", line)
         if m:
-            printed[m.group(1)] = None if m.group(2) == "undefined" else float(m.group(2))
+            printed[m.group(1)] = None if m.group(3) == "undefined" else float(m.group(3))
     assert len(printed) == 6, stdout
     return out / "sweep.csv", printed
 

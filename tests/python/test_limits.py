@@ -43,6 +43,9 @@ def test_discard_keeps_the_result_up_to_the_last_successful_time():
     # the last point within the limit, one output step before the crossing.
     assert last == crossing - 0.1 or np.isclose(last, crossing - 0.1), (last, crossing)
     assert (result["stress"] <= YIELD).all()
-    assert (result["limit_exceeded"] == 0).all()
+    # The values are those of the last successful time; limit_exceeded,
+    # read after the discarded step, names the limit that discarded it.
+    assert (result["limit_exceeded"][:-1] == 0).all()
+    assert result["limit_exceeded"][-1] == BEYOND_YIELD
     n = len(result)
     np.testing.assert_array_equal(result["stress"][: n - 1], warned["stress"][: n - 1])
