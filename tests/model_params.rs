@@ -171,6 +171,11 @@ fn table1_is_table_1_of_the_paper() {
         ("martensite_finish", celsius(47.5)),
         ("austenite_resistivity", 100e-8),
         ("martensite_resistivity", 80e-8),
+        // The validity limits: the yield strength the paper quotes, and
+        // the FMU's 200 degC and 15 V.
+        ("yield_stress", 345e6),
+        ("max_wire_temperature", 473.15),
+        ("max_voltage", 15.0),
     ];
     let mut reals = p.reals().to_vec();
     reals.sort_by_key(|(name, _)| *name);
@@ -193,8 +198,9 @@ fn every_parameter_is_declared_once_with_a_range_and_its_default() {
     names.sort_unstable();
     names.dedup();
     assert_eq!(names.len(), PARAMETERS.len(), "a name declared twice");
-    // 22 reals, branches, hierarchy_levels, 3 per upper level.
-    assert_eq!(PARAMETERS.len(), 22 + 2 + 3 * (MAX_LEVELS - 1));
+    // 22 reals and 3 validity limits, branches, hierarchy_levels, 3 per
+    // upper level.
+    assert_eq!(PARAMETERS.len(), 25 + 2 + 3 * (MAX_LEVELS - 1));
     for s in PARAMETERS {
         let (lo, hi) = s.range;
         assert!(lo.is_finite() && hi.is_finite() && lo <= hi, "{}", s.name);

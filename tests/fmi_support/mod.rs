@@ -70,10 +70,11 @@ pub fn ready(name: &str) -> Instance<'static> {
     i
 }
 
-/// An instance in StepFailed: max_wire_temperature barely above ambient,
-/// 10 V on, one step.
+/// An instance in StepFailed: limit_action = discard, max_wire_temperature
+/// barely above ambient, 10 V on, one step.
 pub fn step_failed(name: &str) -> Instance<'static> {
     let mut i = initializing(name);
+    assert_eq!(i.set_integer(&[vr::LIMIT_ACTION], &[2]), Status::Ok);
     assert_eq!(
         i.set_real(&[vr::MAX_WIRE_TEMPERATURE], &[299.0]),
         Status::Ok
