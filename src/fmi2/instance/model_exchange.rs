@@ -93,7 +93,8 @@ impl Instance {
     /// indicators carry every switch); the guard rails of fmi2DoStep apply.
     /// Returns (enterEventMode, terminateSimulation).
     pub fn completed_integrator_step(&mut self) -> Outcome<(bool, bool)> {
-        self.sim.completed_step()?;
+        let warning = self.sim.completed_step()?;
+        self.warn(warning);
         Ok((false, false))
     }
 }

@@ -135,13 +135,18 @@ impl Simulation {
     }
 
     /// fmi2CompletedIntegratorStep: the guard rails of fmi2DoStep on the
-    /// accepted state (a violation is a Discard naming the limit).
-    pub fn completed_step(&self) -> Outcome {
+    /// accepted state. With `limit_action` = discard a state limit is a
+    /// Discard naming it; with warn it returns the warning for the limits
+    /// crossed anew (once per crossing) and the integration goes on.
+    pub fn completed_step(&mut self) -> Outcome<Option<String>> {
         let a = self
             .actuator
             .as_ref()
             .expect("Continuous-Time Mode has a model");
-        self.check_limits(a, self.time)
+        let (y, energy) = a.outputs_and_energy();
+        let voltage = self.inputs.voltage;
+        let newly = self.check_limits(&y, &energy, voltage, self.time)?;
+        Ok((!newly.is_empty()).then(|| self.limit_warning(newly, &y, voltage)))
     }
 
     /// After inputs changed in Event Mode (the branch re-selected from the
