@@ -57,6 +57,11 @@ if [ "$cross" -eq 1 ]; then
     bash scripts/cross/build-fmu-binaries.sh
     step "paper protocol on linux64, win64 (wine), aarch64-linux (qemu): same bits"
     bash scripts/cross/run-paper-platforms.sh "$target/fmu-binaries/binaries"
+    step "the FMI Rust tests on the shipped linux64 .so (zigbuilt, glibc 2.17)"
+    SMA_ACTUATOR_LIBRARY="$target/fmu-binaries/binaries/linux64/SmaBipennateActuator.so" \
+        cargo test --workspace --profile fast-release --test fmi_bad_calls --test fmi_derivatives \
+        --test fmi_guard_rails --test fmi_lifecycle --test fmi_me_calls --test fmi_me_run \
+        --test fmi_state --test fmi_state_machine
     step "the package's Rust tests for win64 under wine"
     bash scripts/cross/test-win64-wine.sh
     step "package every platform"

@@ -17,8 +17,19 @@ pub use sma_actuator::fmi2::GUID;
 /// target/<profile>/deps (cargo does not copy it up to target/<profile> in a
 /// test build, so that copy may be stale), which follows CARGO_TARGET_DIR by
 /// construction; else target/<profile> (scripts/test.sh's fast-release, or
-/// debug, release) of CARGO_TARGET_DIR or the manifest.
+/// debug, release) of CARGO_TARGET_DIR or the manifest. The environment
+/// variable `SMA_ACTUATOR_LIBRARY` names another binary to test instead
+/// (scripts/test.sh: the zigbuilt glibc-2.17 `.so` that ships).
 pub fn library_path() -> PathBuf {
+    if let Some(path) = std::env::var_os("SMA_ACTUATOR_LIBRARY") {
+        let path = PathBuf::from(path);
+        assert!(
+            path.exists(),
+            "SMA_ACTUATOR_LIBRARY={} does not exist",
+            path.display()
+        );
+        return path;
+    }
     let name = &format!("{DLL_PREFIX}sma_actuator{DLL_SUFFIX}");
     let exe = std::env::current_exe().expect("test binary path");
     if let Some(deps) = exe.parent().filter(|d| d.join(name).exists()) {
