@@ -32,7 +32,9 @@ impl Harness<'_> {
             match spec_of(v) {
                 None if v >= 0x7fff_ffff => self.bad("huge value reference"),
                 None => self.bad("unknown value reference"),
-                Some(s) if s.type_name != ty => self.bad("value reference of another type"),
+                Some(s) if access_type(s.type_name) != ty => {
+                    self.bad("value reference of another type")
+                }
                 _ => {}
             }
         }

@@ -82,6 +82,16 @@ pub(crate) fn real_vrs() -> Vec<u32> {
         .collect()
 }
 
+/// The get/set family that reaches a variable of `type_name`: FMI 2.0
+/// reads and writes an Enumeration with fmi2GetInteger / fmi2SetInteger.
+pub(crate) fn access_type(type_name: &str) -> &str {
+    if type_name == "Enumeration" {
+        "Integer"
+    } else {
+        type_name
+    }
+}
+
 pub(crate) fn spec_of(vr: u32) -> Option<&'static sma_actuator::fmi2::variables::VariableSpec> {
     VARIABLES.iter().find(|v| v.value_reference == vr)
 }

@@ -89,7 +89,7 @@ impl Harness<'_> {
         if (s == fmi2OK || s == fmi2Warning)
             && vrs
                 .iter()
-                .any(|&v| spec_of(v).is_none_or(|sp| sp.type_name != ty))
+                .any(|&v| spec_of(v).is_none_or(|sp| access_type(sp.type_name) != ty))
             && !matches!(effect, Effect::Always(_))
         {
             *effect = Effect::Always(format!(
