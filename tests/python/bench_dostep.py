@@ -16,9 +16,10 @@ import argparse
 import ctypes
 import tempfile
 import time
-from ctypes import POINTER, byref, c_char_p, c_double, c_int, c_uint, c_void_p
+from ctypes import byref, c_double, c_uint
 
 import driver
+from fmi_ctypes import bind
 from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE
 from fmpy.fmi2 import fmi2CallbackFreeMemoryTYPE, fmi2StepFinishedTYPE
 from fmpy import calloc, free
@@ -42,18 +43,8 @@ class RawFmu:
 
     def __init__(self, unzipdir, md):
         so = f"{unzipdir}/binaries/linux64/{md.coSimulation.modelIdentifier}.so"
-        lib = ctypes.CDLL(so)
+        lib = bind(so, fmi2CallbackFunctions)
         self.lib = lib
-        lib.fmi2Instantiate.restype = c_void_p
-        lib.fmi2Instantiate.argtypes = [c_char_p, c_int, c_char_p, c_char_p, POINTER(fmi2CallbackFunctions), c_int, c_int]
-        for name in ("fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate"):
-            getattr(lib, name).argtypes = [c_void_p]
-        lib.fmi2SetupExperiment.argtypes = [c_void_p, c_int, c_double, c_double, c_int, c_double]
-        lib.fmi2SetReal.argtypes = [c_void_p, POINTER(c_uint), ctypes.c_size_t, POINTER(c_double)]
-        lib.fmi2GetReal.argtypes = lib.fmi2SetReal.argtypes
-        lib.fmi2DoStep.argtypes = [c_void_p, c_double, c_double, c_int]
-        lib.fmi2FreeInstance.argtypes = [c_void_p]
-        lib.fmi2FreeInstance.restype = None
         uri = f"file://{unzipdir}/resources".encode()
         self.c = lib.fmi2Instantiate(b"bench", 1, md.guid.encode(), uri, byref(_CALLBACKS), 0, 0)
         assert self.c, "fmi2Instantiate returned NULL"

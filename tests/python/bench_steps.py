@@ -16,7 +16,9 @@ import argparse
 import ctypes
 import math
 import time
-from ctypes import POINTER, byref, c_char_p, c_double, c_int, c_uint, c_void_p
+from ctypes import byref, c_char_p, c_double, c_int, c_uint, c_void_p
+
+from fmi_ctypes import bind
 
 VOLTAGE, AMBIENT, WIRE_TEMPERATURE = 1, 2, 12
 PAPER_STOP = 50.0
@@ -46,18 +48,8 @@ def paper_voltage(t):
 
 class Raw:
     def __init__(self, so, guid):
-        lib = ctypes.CDLL(so)
+        lib = bind(so, Callbacks)
         self.lib = lib
-        lib.fmi2Instantiate.restype = c_void_p
-        lib.fmi2Instantiate.argtypes = [c_char_p, c_int, c_char_p, c_char_p, POINTER(Callbacks), c_int, c_int]
-        for name in ("fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate"):
-            getattr(lib, name).argtypes = [c_void_p]
-        lib.fmi2SetupExperiment.argtypes = [c_void_p, c_int, c_double, c_double, c_int, c_double]
-        lib.fmi2SetReal.argtypes = [c_void_p, POINTER(c_uint), ctypes.c_size_t, POINTER(c_double)]
-        lib.fmi2GetReal.argtypes = lib.fmi2SetReal.argtypes
-        lib.fmi2DoStep.argtypes = [c_void_p, c_double, c_double, c_int]
-        lib.fmi2FreeInstance.argtypes = [c_void_p]
-        lib.fmi2FreeInstance.restype = None
         self.c = lib.fmi2Instantiate(b"bench", 1, guid.encode(), b"file:///tmp", byref(_CB), 0, 0)
         assert self.c, "fmi2Instantiate returned NULL"
         for status in (lib.fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0),
