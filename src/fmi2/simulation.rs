@@ -200,9 +200,10 @@ impl Simulation {
     fn values<'a>(&self, cache: &'a mut Option<Values>) -> Outcome<&'a Values> {
         if cache.is_none() {
             let a = self.view()?;
+            let (outputs, energy) = a.outputs_and_energy();
             *cache = Some(Values {
-                outputs: a.outputs(),
-                energy: a.energy(),
+                outputs,
+                energy,
                 branch: a.branch(),
             });
         }
