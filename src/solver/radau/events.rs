@@ -5,7 +5,7 @@
 //! corrected time.
 
 use super::radau5::{finite, Radau5};
-use super::run::{Attempt, Restep, Run};
+use super::run::{Attempt, Restep, Right, Run};
 use crate::solver::system::{OdeSystem, SolverError, MAX_EVENTS};
 use nalgebra::SVector;
 
@@ -40,14 +40,14 @@ impl<const N: usize> Radau5<N> {
     }
 
     /// Sets up the redo of the step of size `h` from `(t, y)` to exactly
-    /// `t_right`. If that step fails, the ordinary control subdivides (with
-    /// events off: the bracket is known).
+    /// `t_right`; `right` is that step's own end. If the redo fails, the
+    /// ordinary control subdivides (with events off: the bracket is known).
     pub(super) fn restep_onto(
         &mut self,
         run: &mut Run<N>,
         (t, y): (f64, &SVector<f64, N>),
         (t_right, index): (f64, usize),
-        h: f64,
+        (right, h): (Right<N>, f64),
     ) {
         run.target = t_right;
         run.restep = Some(Restep {
@@ -57,6 +57,9 @@ impl<const N: usize> Radau5<N> {
             f0: run.f0,
             g0: run.g_old,
             polish: 0,
+            right,
+            bisect: false,
+            reach: 0.0,
         });
         run.n_ev = 0;
         self.h_cand = h;
@@ -85,6 +88,14 @@ impl<const N: usize> Radau5<N> {
         *t = t1;
         *y = y1;
         if crossed(run.g_old[index], g_r[index]) {
+            if re.bisect {
+                re.right = Right {
+                    t: t1,
+                    y: y1,
+                    poly: self.poly,
+                };
+                return Ok(self.bisect(run, (t, y), re));
+            }
             if let Some(t_next) = self.polished_time(sys, &re, t1, g_r[index]) {
                 re.polish += 1;
                 (*t, *y, run.f0, run.g_old) = (re.t0, re.y0, re.f0, re.g0);
@@ -98,15 +109,57 @@ impl<const N: usize> Radau5<N> {
         if let Some(j) = (0..run.n_events).find(|&j| crossed(run.g_old[j], g_r[j])) {
             return Ok(Attempt::Event(j));
         }
+        let f1 = finite(f1, t1)?;
+        if re.bisect || run.carried == Some(index) {
+            // The polynomial put the root before its place twice: near the
+            // root, g on the step results differs from g on the polynomial by
+            // more than g changes over the step (Newton's tolerance), and
+            // carrying on would creep towards the root by an ulp at a time.
+            // Search [t1, right] on step results instead, from t1 outwards
+            // (the root is likely close) and by bisection.
+            (re.t0, re.y0, re.f0, re.g0) = (t1, y1, f1, g_r);
+            (run.f0, run.g_old) = (f1, g_r);
+            re.reach = if re.bisect {
+                2.0 * re.reach
+            } else {
+                self.config.event_tol
+            };
+            re.bisect = true;
+            return Ok(self.bisect(run, (t, y), re));
+        }
         // The root lies just ahead: carry on from here with events on. The
         // next step finds it close to its start, where its polynomial is far
         // more accurate.
+        run.carried = Some(index);
         run.g_old = g_r;
         run.h_prev = 0.0;
         run.target = run.t_end;
         run.n_ev = run.n_events;
-        run.f0 = finite(f1, t1)?;
+        run.f0 = f1;
         Ok(Attempt::Accepted { reached: false })
+    }
+
+    /// The next search step in `[re.t0, re.right.t]` (old sign at the
+    /// left, new sign at the right, both step results), or, once it is no
+    /// wider than `event_tol`, the event at its right end. `(t, y)` and
+    /// `run.f0`, `run.g_old` hold the last landing.
+    fn bisect(
+        &mut self,
+        run: &mut Run<N>,
+        (t, y): (&mut f64, &mut SVector<f64, N>),
+        re: Restep<N>,
+    ) -> Attempt {
+        let (a, b) = (re.t0, re.right.t);
+        let next = (0.5 * (a + b)).min(a + re.reach);
+        if b - a <= self.config.event_tol || !(next > a && next < b) {
+            (*t, *y, self.poly) = (b, re.right.y, re.right.poly);
+            return Attempt::Event(re.index);
+        }
+        (*t, *y, run.f0, run.g_old) = (re.t0, re.y0, re.f0, re.g0);
+        run.target = next;
+        self.h_cand = next - a;
+        run.restep = Some(re);
+        Attempt::Restep
     }
 
     /// The new sign of `g_index` holds at `t1` (value `g1`), but maybe well

@@ -1,6 +1,7 @@
 //! The state of one `integrate` call's step loop, and what one attempt did.
 
 use super::control::Failures;
+use super::dense::Collocation;
 use crate::solver::system::MAX_EVENTS;
 use nalgebra::SVector;
 
@@ -29,6 +30,23 @@ pub(super) struct Restep<const N: usize> {
     pub(super) g0: [f64; MAX_EVENTS],
     /// Re-steps done to bring the event time within `event_tol` of the root.
     pub(super) polish: u32,
+    /// The end of the step in which the sign change was seen, a step result
+    /// where the new sign holds: the bracket's right end on step results.
+    pub(super) right: Right<N>,
+    /// The bracket `[t0, right.t]` is searched on step results: the target
+    /// is `t0 + reach` (doubled at every landing before the root) or the
+    /// middle, whichever is nearer.
+    pub(super) bisect: bool,
+    pub(super) reach: f64,
+}
+
+/// A step result where an event function has its new sign.
+#[derive(Clone, Copy)]
+pub(super) struct Right<const N: usize> {
+    pub(super) t: f64,
+    pub(super) y: SVector<f64, N>,
+    /// The polynomial of the step that ended there.
+    pub(super) poly: Collocation<N>,
 }
 
 /// Loop state of one `integrate` call.
@@ -51,6 +69,9 @@ pub(super) struct Run<const N: usize> {
     pub(super) h_prev: f64,
     /// Set while re-stepping onto a located event.
     pub(super) restep: Option<Restep<N>>,
+    /// The event function whose located root a re-step found still ahead,
+    /// until a step ends without a sign change.
+    pub(super) carried: Option<usize>,
     /// Step attempts so far (bounded by `max_steps`).
     pub(super) attempts: u32,
     /// The Jacobian was evaluated at the current step's start (RADAU5's

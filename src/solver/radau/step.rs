@@ -7,7 +7,7 @@ use super::dense::Collocation;
 use super::events::crossed;
 use super::newton::NewtonFail;
 use super::radau5::{finite, Radau5};
-use super::run::{Attempt, Run};
+use super::run::{Attempt, Right, Run};
 use crate::solver::system::{OdeSystem, Outcome, SolverError, MAX_EVENTS};
 use nalgebra::SVector;
 
@@ -170,6 +170,7 @@ impl<const N: usize> Radau5<N> {
             g_prev: [0.0; MAX_EVENTS],
             h_prev: 0.0,
             restep: None,
+            carried: None,
             attempts: 0,
             fresh_jac: false,
             fails: Failures::default(),
@@ -271,12 +272,20 @@ impl<const N: usize> Radau5<N> {
                     *y = y_new;
                     return Ok(Attempt::Event(index));
                 }
-                self.restep_onto(run, (*t, &*y), (t_right, index), plan.h);
+                let right = Right {
+                    t: t_new,
+                    y: y_new,
+                    poly: self.poly,
+                };
+                self.restep_onto(run, (*t, &*y), (t_right, index), (right, plan.h));
                 return Ok(Attempt::Restep);
             }
         }
         *t = t_new;
         *y = y_new;
+        if run.n_ev > 0 {
+            run.carried = None;
+        }
         if plan.lands {
             if let Some(f) = f_new {
                 self.memo.store(t_new, &y_new, &f, &g_new);
