@@ -122,11 +122,11 @@ fn garbage_truncated_and_foreign_bytes_are_rejected() {
     longer.push(b' ');
     rejects(&longer, "the header says");
     let mut version = good.clone();
-    // A state of the previous format (version 2) is refused, saying so.
-    version[8] = 2;
-    rejects(&version, "format version 2, this FMU reads version 3 only");
-    version[8] = 4;
-    rejects(&version, "format version 4");
+    // A state of the previous format (version 3) is refused, saying so.
+    version[8] = 3;
+    rejects(&version, "format version 3, this FMU reads version 4 only");
+    version[8] = 5;
+    rejects(&version, "format version 5");
     let mut foreign = good.clone();
     foreign[12] ^= 1;
     rejects(&foreign, "another interface");

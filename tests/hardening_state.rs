@@ -8,7 +8,7 @@
 //! only exception: payloads whose checksum was fixed up on purpose, which
 //! are then checked to be usable without a panic or a non-finite output).
 //!
-//! The byte form (src/fmi2/fmu_state.rs, version 3): magic `SMAFMUS\0` (8),
+//! The byte form (src/fmi2/fmu_state.rs, version 4): magic `SMAFMUS\0` (8),
 //! version u32 (4), FNV-1a 64 of the GUID (8), payload length u64 (8),
 //! FNV-1a 64 of the payload (8), payload (JSON).
 //!
@@ -84,7 +84,7 @@ fn check_layout(bytes: &[u8]) {
     assert_eq!(&bytes[..8], b"SMAFMUS\0", "magic");
     assert_eq!(
         u32::from_le_bytes(bytes[8..12].try_into().unwrap()),
-        3,
+        4,
         "version"
     );
     assert_eq!(
@@ -255,7 +255,7 @@ fn wrong_magic_version_guid_and_lying_lengths_are_rejected() {
     for magic in [*b"SMAFMUS\x01", *b"smafmus\0", [0; 8], *b"\0SMAFMUS"] {
         set(0, &magic, "magic", &mut t);
     }
-    for version in [0u32, 1, 2, 4, 0x100, 1 << 31, u32::MAX] {
+    for version in [0u32, 1, 2, 3, 5, 0x100, 1 << 31, u32::MAX] {
         set(
             8,
             &version.to_le_bytes(),

@@ -455,7 +455,7 @@ fn serde_round_trip_mid_run_continues_bit_identically() {
 }
 
 #[test]
-fn restart_forgets_history_and_stays_accurate() {
+fn restart_forgets_history_but_its_first_step_and_stays_accurate() {
     let sys = StiffLinear {
         analytic_jacobian: false,
     };
@@ -470,13 +470,73 @@ fn restart_forgets_history_and_stays_accurate() {
     assert!(after.lu_decompositions > before.lu_decompositions);
     assert!(rel_err(&y, &StiffLinear::exact(2.0)) < 1e-7);
 
-    // A restarted solver behaves like a fresh one (apart from the counters).
+    // A restart keeps one thing, the step size the first step after the
+    // previous restart proposed, as its first guess (a fresh solver guesses
+    // from f): the results differ within the tolerance.
     let mut fresh = Radau5::<2>::new(config(1e-8, 1e-10));
     let (mut tf, mut yf) = (t, y);
     solver.restart();
     solver.integrate(&sys, &mut t, &mut y, 3.0).unwrap();
     fresh.integrate(&sys, &mut tf, &mut yf, 3.0).unwrap();
-    assert_eq!(bits(&y), bits(&yf));
+    assert!(rel_err(&y, &StiffLinear::exact(3.0)) < 1e-7);
+    assert!(rel_err(&yf, &StiffLinear::exact(3.0)) < 1e-7);
+}
+
+/// y' = −k·(y − u): relaxation towards an input `u` a master sets.
+struct Relax {
+    k: f64,
+    input: Cell<f64>,
+}
+impl OdeSystem<1> for Relax {
+    fn rhs(&self, _t: f64, y: &Vector1<f64>) -> Vector1<f64> {
+        Vector1::new(-self.k * (y[0] - self.input.get()))
+    }
+}
+
+#[test]
+fn restarts_at_alike_input_steps_start_with_the_last_first_step() {
+    // A building master: the input moves a little every 60 s, the solver
+    // restarts each time, the state relaxes with τ = 6 s. Starting each
+    // restart from the last restart's first step (not from f, which sees
+    // no transient coming and guesses far too long a step) saves the
+    // rejected attempts, at the same accuracy.
+    let sys = Relax {
+        k: 1.0 / 6.0,
+        input: Cell::new(0.0),
+    };
+    let mut kept = Radau5::<1>::new(config(1e-8, 1e-8));
+    let (mut t, mut y) = (0.0, Vector1::new(0.0));
+    let (mut fresh_attempts, mut fresh_rejected, mut fresh_y) = (0, 0, Vector1::new(0.0));
+    let mut exact = 0.0;
+    for k in 1..=100 {
+        let (t0, level) = (t, 0.01 * f64::from(k));
+        sys.input.set(level);
+        kept.restart();
+        kept.integrate(&sys, &mut t, &mut y, 60.0 * f64::from(k))
+            .unwrap();
+        // What a restart did before: forget everything.
+        let mut fresh = Radau5::<1>::new(config(1e-8, 1e-8));
+        let mut tf = t0;
+        fresh.integrate(&sys, &mut tf, &mut fresh_y, t).unwrap();
+        fresh_attempts += fresh.stats().steps + fresh.stats().rejected;
+        fresh_rejected += fresh.stats().rejected;
+        exact = level + (exact - level) * (-(t - t0) / 6.0).exp();
+    }
+    let s = kept.stats();
+    println!(
+        "attempts: first step kept {} ({} rejected), fresh at every restart {fresh_attempts} \
+         ({fresh_rejected} rejected)",
+        s.steps + s.rejected,
+        s.rejected
+    );
+    assert!(s.steps + s.rejected < fresh_attempts);
+    assert!(s.rejected < fresh_rejected);
+    assert!((y[0] - exact).abs() < 1e-7, "{} vs {exact}", y[0]);
+    assert!(
+        (fresh_y[0] - exact).abs() < 1e-7,
+        "{} vs {exact}",
+        fresh_y[0]
+    );
 }
 
 #[test]

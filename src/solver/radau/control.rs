@@ -58,7 +58,7 @@ pub(super) struct Proposal {
     /// `err^(1/4) / safety`, before the clamp.
     raw: f64,
     quot: f64,
-    h_new: f64,
+    pub(super) h_new: f64,
 }
 
 impl Proposal {

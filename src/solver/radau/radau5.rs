@@ -62,6 +62,9 @@ pub struct Radau5<const N: usize> {
     pub(super) stats: Stats,
     /// The step past the caller's point that served it (`integrate_ahead`).
     pub(super) ahead: Option<Ahead<N>>,
+    /// The step size proposed after the first step accepted since the last
+    /// restart (0: none yet): the first guess after the next restart.
+    pub(super) h_restart: f64,
     /// `f` and `g` at `(end_t, end_y)`, if the last call landed there.
     #[serde(skip)]
     pub(super) memo: EndMemo<N>,
@@ -93,6 +96,7 @@ impl<const N: usize> Radau5<N> {
             end_y: SVector::zeros(),
             stats: Stats::default(),
             ahead: None,
+            h_restart: 0.0,
             memo: EndMemo::default(),
         }
     }
@@ -106,13 +110,19 @@ impl<const N: usize> Radau5<N> {
     pub fn set_config(&mut self, config: SolverConfig) {
         self.config = config;
         self.derived = Derived::new(&config);
+        self.h_restart = 0.0;
         self.restart();
     }
 
     /// Forget step-size history and cached Jacobian/LU: call after an input
-    /// jump or a switch of the system's discrete state. Counters are kept.
+    /// jump or a switch of the system's discrete state. Counters are kept,
+    /// and so is the step size the first step after the previous restart
+    /// proposed: it is the first guess now (a master that changes an input
+    /// at every step restarts alike every time; the guess it replaces,
+    /// `initial_step`, missed such a transient by 10–100×, two rejected
+    /// steps a call).
     pub fn restart(&mut self) {
-        self.h_cand = 0.0;
+        self.h_cand = self.h_restart;
         self.first = true;
         self.reject = false;
         self.h_acc = 0.0;

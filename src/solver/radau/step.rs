@@ -207,6 +207,11 @@ impl<const N: usize> Radau5<N> {
             return Ok(Attempt::Rejected);
         }
         self.stats.steps += 1;
+        if self.first {
+            // What this restart's first step says the problem allows: the
+            // guess for the next restart (whose transient is often alike).
+            self.h_restart = proposal.h_new.min(self.derived.h_max);
+        }
         self.first = false;
         run.fresh_jac = false;
         self.accept_step(&proposal, err, &plan, st.theta);
