@@ -236,8 +236,27 @@ impl Simulation {
         }
     }
 
-    /// Sets a Real variable (inputs take effect with [`Self::apply_inputs`]).
-    pub fn set_real(&mut self, var: Var, value: f64) -> Outcome {
+    /// Sets Real variables, all or nothing (fmi2SetReal): every value is
+    /// checked before any is stored, and the inputs take effect together
+    /// ([`Self::apply_inputs`]); if that fails, the inputs are as they were.
+    /// (Parameters can be set only before the model exists, where applying
+    /// cannot fail.) No copy of the whole simulation: this runs at every
+    /// communication step of a master.
+    pub fn set_reals(&mut self, vars: &[Var], values: &[f64]) -> Outcome {
+        for (&var, &value) in vars.iter().zip(values) {
+            self.check_real(var, value)?;
+        }
+        let (inputs, rates) = (self.inputs, self.rates);
+        for (&var, &value) in vars.iter().zip(values) {
+            self.store(var, value);
+        }
+        self.apply_inputs().inspect_err(|_| {
+            (self.inputs, self.rates) = (inputs, rates);
+        })
+    }
+
+    /// Whether `value` may be stored in the Real variable `var` now.
+    fn check_real(&self, var: Var, value: f64) -> Outcome {
         real_only(var, "fmi2SetInteger")?;
         self.settable(var)?;
         if !value.is_finite() {
@@ -246,7 +265,6 @@ impl Simulation {
                 "`{name}` must be finite, got {value}"
             )));
         }
-        self.store(var, value);
         Ok(())
     }
 

@@ -299,12 +299,21 @@ impl Actuator {
         if new.at(self.time) == old.at(self.time) && new.rate == old.rate {
             return Ok(());
         }
+        // All or nothing: a load step or the branch selection may find no
+        // equilibrium after the actuator has changed.
+        let backup = self.clone();
+        self.change_inputs(new, old.at(self.time).load_force)
+            .inspect_err(|_| *self = backup)
+    }
+
+    /// [`Self::set_input_track`] once the inputs differ: settle, take up a
+    /// load step, restart the solver, select the branch.
+    fn change_inputs(&mut self, new: InputTrack, old_load: f64) -> Result<(), ModelError> {
         self.settle();
         self.steady = false;
-        let old_load = old.at(self.time).load_force;
         self.model.inputs = new;
-        if value.load_force != old_load {
-            self.rebalance(old_load, value.load_force)?;
+        if new.value.load_force != old_load {
+            self.rebalance(old_load, new.value.load_force)?;
         }
         self.solver.restart();
         self.reselect(None)

@@ -302,18 +302,14 @@ impl Instance {
     /// or a load step takes the stress beyond yield_stress.
     pub fn set_real(&mut self, vrs: &[fmi2ValueReference], values: &[f64]) -> Outcome {
         let vars = resolve(vrs)?;
-        let mut next = self.sim.clone();
-        for (&var, &value) in vars.iter().zip(values) {
-            next.set_real(var, value)?;
-        }
-        next.apply_inputs()?;
-        let load_changed = next.inputs.load_force != self.sim.inputs.load_force;
-        let voltage = next.voltage_warning();
+        let load_before = self.sim.inputs.load_force;
+        self.sim.set_reals(&vars, values)?;
+        let voltage = self.sim.voltage_warning();
         self.warn(voltage);
-        if load_changed {
-            self.warn(next.stress_warning());
+        if self.sim.inputs.load_force != load_before {
+            let stress = self.sim.stress_warning();
+            self.warn(stress);
         }
-        self.sim = next;
         Ok(())
     }
 
