@@ -469,3 +469,35 @@ fn derivative_orders_and_references() {
     );
     assert_last(&i, Status::Error, &["known `muscle_force` is not an input"]);
 }
+
+#[test]
+fn a_refused_set_real_changes_nothing() {
+    // All or nothing: a bad value anywhere in the list, or a load step with
+    // no mechanical equilibrium (±1 MN on 12 wires of 0.51 mm), leaves every
+    // variable as it was (read in the Error state, where fmi2GetReal is
+    // allowed): the voltage set before it in the same call too.
+    let watched = [
+        vr::VOLTAGE,
+        vr::LOAD_FORCE,
+        vr::STRESS,
+        vr::WIRE_TEMPERATURE,
+    ];
+    for (load, message) in [
+        (f64::NAN, "`load_force` must be finite"),
+        (-1e6, "no mechanical equilibrium"),
+        (1e6, "no mechanical equilibrium"),
+    ] {
+        let mut i = ready("atomic");
+        run(&mut i, 0.0, 0.1, 20, 7.0);
+        let before = i.get_real(&watched).unwrap();
+        let status = i.set_real(&[vr::VOLTAGE, vr::LOAD_FORCE], &[5.0, load]);
+        assert_eq!(status, Status::Error, "load {load}");
+        assert_last(&i, Status::Error, &[message]);
+        let after = i.get_real(&watched).unwrap();
+        assert_eq!(bits(&after), bits(&before), "load {load}");
+    }
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
