@@ -302,14 +302,20 @@ impl Actuator {
         // All or nothing: a load step or the branch selection may find no
         // equilibrium after the actuator has changed.
         let backup = self.clone();
-        self.change_inputs(new, old.at(self.time).load_force)
+        self.change_inputs(new, old.at(self.time).load_force, &backup)
             .inspect_err(|_| *self = backup)
     }
 
-    /// [`Self::set_input_track`] once the inputs differ: settle, take up a
-    /// load step, restart the solver, select the branch.
-    fn change_inputs(&mut self, new: InputTrack, old_load: f64) -> Result<(), ModelError> {
-        self.settle();
+    /// [`Self::set_input_track`] once the inputs differ (`before`: the
+    /// actuator as it is now): settle, take up a load step, restart the
+    /// solver, select the branch.
+    fn change_inputs(
+        &mut self,
+        new: InputTrack,
+        old_load: f64,
+        before: &Actuator,
+    ) -> Result<(), ModelError> {
+        self.settle(before);
         self.steady = false;
         self.model.inputs = new;
         if new.value.load_force != old_load {
@@ -375,19 +381,19 @@ impl Actuator {
     /// At a point served from inside a solver step: redoes that step from
     /// its start exactly to now with the inputs so far, so that what comes
     /// next (an input change) starts from a step result. If the redo fails,
-    /// the served point stands.
-    fn settle(&mut self) {
+    /// the served point stands (`before` is the actuator as it is now: the
+    /// caller's backup, copied back only then).
+    fn settle(&mut self, before: &Actuator) {
         let Some((t0, y0)) = self.solver.served_from(self.time, &self.state) else {
             return;
         };
         if t0 >= self.time {
             return;
         }
-        let backup = self.clone();
         let t = self.time;
         (self.time, self.state) = (t0, y0);
         if self.advance_with(t, false).is_err() || self.time != t {
-            *self = backup;
+            *self = before.clone();
         }
     }
 

@@ -25,7 +25,7 @@
 
 use super::radau5::Radau5;
 use super::run::Attempt;
-use super::segment::{bits_equal, Ahead};
+use super::segment::Ahead;
 use super::tolerances::Derived;
 use crate::solver::system::{OdeSystem, Outcome, SolverError};
 use nalgebra::SVector;
@@ -177,16 +177,8 @@ impl<const N: usize> Radau5<N> {
         if !(t.is_finite() && y.iter().all(|v| v.is_finite())) {
             return Err(SolverError::NonFinite { t });
         }
-        if self.poly_ok && (t.to_bits() != self.end_t.to_bits() || !bits_equal(y, &self.end_y)) {
-            self.poly_ok = false;
-        }
+        self.keep_predictor_only_at(t, y);
         Ok(())
-    }
-
-    /// The solver's end point is `(t, y)` (the next call starts there).
-    fn end_at(&mut self, t: f64, y: &SVector<f64, N>) {
-        self.end_t = t;
-        self.end_y = *y;
     }
 
     /// Accepted steps of the controller's own size from `(*t, *y)` until

@@ -3,7 +3,7 @@
 
 use super::dense::Collocation;
 use super::memo::EndMemo;
-use super::segment::Ahead;
+use super::segment::{bits_equal, Ahead};
 use super::tolerances::Derived;
 use crate::solver::system::{OdeSystem, SolverConfig, SolverError, Stats, MAX_EVENTS};
 use nalgebra::{Complex, SMatrix, SVector};
@@ -133,6 +133,20 @@ impl<const N: usize> Radau5<N> {
         self.poly_ok = false;
         self.ahead = None;
         self.memo.forget();
+    }
+
+    /// The predictor extrapolates the previous step: it stays valid only
+    /// for a call that continues bit for bit where that step ended.
+    pub(super) fn keep_predictor_only_at(&mut self, t: f64, y: &SVector<f64, N>) {
+        if self.poly_ok && (t.to_bits() != self.end_t.to_bits() || !bits_equal(y, &self.end_y)) {
+            self.poly_ok = false;
+        }
+    }
+
+    /// The solver's end point is `(t, y)` (the next call starts there).
+    pub(super) fn end_at(&mut self, t: f64, y: &SVector<f64, N>) {
+        self.end_t = t;
+        self.end_y = *y;
     }
 
     /// Counters since creation.

@@ -50,16 +50,7 @@ impl<const N: usize> Radau5<N> {
         if !y.iter().all(|v| v.is_finite()) {
             return Err(SolverError::NonFinite { t: t0 });
         }
-        // The predictor extrapolates the previous step; only valid if the
-        // caller continues exactly where that step ended.
-        if self.poly_ok
-            && (t0.to_bits() != self.end_t.to_bits()
-                || y.iter()
-                    .zip(self.end_y.iter())
-                    .any(|(a, b)| a.to_bits() != b.to_bits()))
-        {
-            self.poly_ok = false;
-        }
+        self.keep_predictor_only_at(t0, y);
         let result = if t_end - t0 <= SLIVER * t0.abs().max(1.0) {
             self.sliver(sys, t, y, t_end)
         } else {
@@ -73,8 +64,7 @@ impl<const N: usize> Radau5<N> {
             // The caller switches the system on an event.
             self.memo.forget();
         }
-        self.end_t = *t;
-        self.end_y = *y;
+        self.end_at(*t, y);
         result
     }
 
