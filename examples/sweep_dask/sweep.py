@@ -189,7 +189,10 @@ def _unpacked_fmu(fmu_bytes, digest):
         except OSError:
             pass  # another worker was first
         shutil.rmtree(tmp, ignore_errors=True)
-    return str(root), read_model_description(str(root / "modelDescription.xml"))
+    # Not validated here: lxml cannot build fmpy's XML Schema in several
+    # threads at once (a thread-worker cluster failed with "Document is not
+    # valid XML Schema"); the client validates it once (run_on_dask).
+    return str(root), read_model_description(str(root / "modelDescription.xml"), validate=False)
 
 
 def evaluate_chunk(fmu_bytes, digest, chunk, rtol, step):
@@ -275,6 +278,9 @@ def run_on_dask(client, fmu_path, points, rtol, step, chunk_size):
     """Evaluates all points on the cluster; returns [(peaks, status)] in order."""
     from distributed import as_completed
 
+    from fmpy import read_model_description
+
+    read_model_description(str(fmu_path))  # validated once, here (see _unpacked_fmu)
     data = pathlib.Path(fmu_path).read_bytes()
     digest = hashlib.sha256(data).hexdigest()
     fmu_future = client.scatter(data, broadcast=True)
