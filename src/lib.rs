@@ -4,7 +4,8 @@
 //! pure Rust, a stiff integrator for it, and an FMI 2.0 Co-Simulation unit.
 //! This package is the FMU and nothing else (its `.so` is the FMU binary).
 //!
-//! Layers, each knowing nothing of the one above: [`solver`] (generic ODE
+//! Layers, each knowing nothing of the one above: [`float`] (float
+//! predicates), [`solver`] (generic ODE
 //! integration), [`physics`] (the paper's equations and their time
 //! integration), [`protocol`] (the paper's pulsed-voltage experiment),
 //! [`fmi2`] (the FMI 2.0 instance and its C functions). Beside it in the
@@ -16,6 +17,7 @@
 // `!(x > 0.0)` is written on purpose throughout: NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod float;
 pub mod fmi2;
 pub mod physics;
 pub mod protocol;

@@ -104,6 +104,25 @@ impl OdeSystem<4> for Chain4 {
     }
 }
 
+/// Van der Pol (μ = 1000) with two quadratures, ∫x² dt and ∫x·x' dt, that
+/// nothing reads; `declared` says whether the system tells the solver so.
+struct VanDerPolWithQuadratures {
+    declared: bool,
+}
+impl OdeSystem<4> for VanDerPolWithQuadratures {
+    fn rhs(&self, _t: f64, y: &Vector4<f64>) -> Vector4<f64> {
+        let (x, v) = (y[0], y[1]);
+        Vector4::new(v, 1000.0 * (1.0 - x * x) * v - x, x * x, x * v)
+    }
+    fn quadratures(&self) -> usize {
+        if self.declared {
+            2
+        } else {
+            0
+        }
+    }
+}
+
 /// Returns NaN from `nan_after` on (in time).
 struct NanAfter {
     nan_after: f64,
@@ -843,4 +862,41 @@ fn serde_round_trip_inside_a_step_ahead_continues_bit_identically() {
     assert_eq!(ra, rb);
     assert_eq!((t.to_bits(), bits(&y)), (tb.to_bits(), bits(&yb)));
     assert_eq!(a, b);
+}
+
+#[test]
+fn declared_quadratures_save_jacobian_evaluations_and_change_no_bit() {
+    let run = |declared| {
+        let mut s = Radau5::<4>::new(config(1e-6, 1e-6));
+        let (mut t, mut y) = (0.0, Vector4::new(2.0, 0.0, 0.0, 0.0));
+        s.integrate(
+            &VanDerPolWithQuadratures { declared },
+            &mut t,
+            &mut y,
+            1000.0,
+        )
+        .unwrap();
+        (bits(&y), s.stats())
+    };
+    let ((plain, plain_stats), (declared, declared_stats)) = (run(false), run(true));
+    assert_eq!(
+        plain, declared,
+        "the quadratures' Jacobian columns are zero either way"
+    );
+    assert_eq!(plain_stats.steps, declared_stats.steps);
+    assert!(plain_stats.jacobian_evals > 10, "{plain_stats:?}");
+    // Two of the four difference columns are skipped at every Jacobian.
+    assert_eq!(
+        plain_stats.rhs_evals - declared_stats.rhs_evals,
+        2 * plain_stats.jacobian_evals,
+        "{plain_stats:?} vs {declared_stats:?}"
+    );
+    // ∫x·x' dt = (x(t)² − x(0)²)/2: the quadrature is still integrated.
+    let x = f64::from_bits(declared[0]);
+    let integral = f64::from_bits(declared[3]);
+    assert!(
+        (integral - (x * x - 4.0) / 2.0).abs() < 1e-4,
+        "{integral} vs {}",
+        (x * x - 4.0) / 2.0
+    );
 }

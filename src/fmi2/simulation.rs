@@ -7,6 +7,7 @@ use super::outcome::{Failure, Outcome};
 use super::settings::{LimitAction, Settings};
 use super::small::Small;
 use super::variables::{binding, Binding, Input, Var, STATES};
+use crate::float::positive_finite;
 use crate::physics::actuator::exchange::{INDICATORS, STATES as NX};
 use crate::physics::limits::{self, Limit, LimitSet};
 use crate::physics::{Actuator, Branch, EnergyBalance, Inputs, Outputs, Parameters};
@@ -454,7 +455,7 @@ impl Simulation {
             ("max_voltage", p.max_voltage),
             ("yield_stress", p.yield_stress),
         ] {
-            if !(v > 0.0 && v.is_finite()) {
+            if !positive_finite(v) {
                 return Err(format!("parameter `{name}` = {v}: must be finite and > 0"));
             }
         }
@@ -739,7 +740,7 @@ impl Simulation {
 
     /// Checks the step's arguments; returns its end time.
     fn check_step(&self, t: f64, h: f64) -> Outcome<f64> {
-        if !(h > 0.0 && h.is_finite()) {
+        if !positive_finite(h) {
             return Err(Failure::error(format!(
                 "communication step size must be > 0, got {h}"
             )));

@@ -15,6 +15,7 @@
 //! An external load F_L opposing the stroke adds to the spring preload.
 
 use super::params::Parameters;
+use crate::float::positive_finite;
 use serde::{Deserialize, Serialize};
 
 /// Geometric and spring constants of the arrangement, for N hierarchy
@@ -111,7 +112,7 @@ impl Bipennate {
         let mut q = 1.0;
         for _ in 0..50 {
             let w = self.stiffness(q, sigma, modulus);
-            if w <= 0.0 || !w.is_finite() {
+            if !positive_finite(w) {
                 return Err(NoEquilibrium);
             }
             let z = q * net / w;
@@ -121,7 +122,7 @@ impl Bipennate {
             let h_q = 2.0 * q + 2.0 * (self.cos - z1) * self.upper_cos * dz_dq;
             let dq = h / h_q;
             q -= dq;
-            if !(q > 0.0 && q.is_finite()) {
+            if !positive_finite(q) {
                 return Err(NoEquilibrium);
             }
             if dq.abs() <= 1e-15 {

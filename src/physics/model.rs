@@ -329,6 +329,11 @@ impl OdeSystem<4> for Model {
         }
     }
 
+    /// E_el and E_conv: nothing reads them.
+    fn quadratures(&self) -> usize {
+        2
+    }
+
     fn event_count(&self) -> usize {
         2
     }

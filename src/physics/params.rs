@@ -7,6 +7,7 @@
 //! lookup by name, setting and range checks use. The rules between
 //! parameters (A_f > A_s, …) are written here.
 
+use crate::float::positive_finite;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -301,7 +302,7 @@ impl Parameters {
             if !(l.pennation_angle > 0.0 && l.pennation_angle < PI / 2.0) {
                 return Err(err(LEVEL_NAMES[i][1], "must lie in (0, π/2) rad".into()));
             }
-            if !(l.branch_length > 0.0 && l.branch_length.is_finite()) {
+            if !positive_finite(l.branch_length) {
                 return Err(err(LEVEL_NAMES[i][2], "must be > 0 and finite".into()));
             }
         }

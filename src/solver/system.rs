@@ -20,6 +20,14 @@ pub trait OdeSystem<const N: usize> {
         None
     }
 
+    /// How many trailing components of `y` are quadratures: neither `f` nor
+    /// the event functions read them. Their columns of `df/dy` are zero, so
+    /// a difference Jacobian skips them (the result is the same, bit for
+    /// bit, for fewer evaluations of `f`). 0 unless the system says so.
+    fn quadratures(&self) -> usize {
+        0
+    }
+
     /// How many event functions [`OdeSystem::events`] fills (at most [`MAX_EVENTS`]).
     fn event_count(&self) -> usize {
         0

@@ -6,6 +6,7 @@
 
 use super::radau5::{finite, Radau5};
 use super::run::{Attempt, Restep, Right, Run};
+use crate::float::positive_finite;
 use crate::solver::system::{OdeSystem, SolverError, MAX_EVENTS};
 use nalgebra::SVector;
 
@@ -203,7 +204,7 @@ impl<const N: usize> Radau5<N> {
         sys.events(ta, &self.poly.eval(ta), &mut g);
         let slope = (g1 - g[index]) / (t1 - ta);
         let past = g1 / slope;
-        if past.is_finite() && past > 0.0 {
+        if positive_finite(past) {
             past
         } else {
             0.0

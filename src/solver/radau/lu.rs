@@ -5,6 +5,7 @@
 //! singular pivot is reported instead of silently producing inf/NaN, and the
 //! same code serves the real and the complex matrix.
 
+use crate::float::positive_finite;
 use nalgebra::{Complex, SMatrix, SVector};
 use std::ops::{Add, Mul, Sub};
 
@@ -62,7 +63,7 @@ pub fn factor<T: LuScalar, const N: usize>(
             }
         }
         piv[k] = p;
-        if !(best > 0.0 && best.is_finite()) {
+        if !positive_finite(best) {
             return false;
         }
         if p != k {

@@ -28,7 +28,8 @@ impl<const N: usize> Radau5<N> {
         let mut j = SMatrix::<f64, N, N>::zeros();
         let mut yp = *y;
         let sqrt_eps = f64::EPSILON.sqrt();
-        for i in 0..N {
+        // The quadratures' columns stay zero: f does not read them.
+        for i in 0..N - sys.quadratures().min(N) {
             let yi = y[i];
             yp[i] = yi + sqrt_eps * yi.abs().max(1e-5);
             // The increment actually represented, for an exact quotient.

@@ -1,0 +1,45 @@
+//! Float predicates shared by every layer (it imports nothing).
+
+/// `x > 0` and finite (so not NaN), as one integer comparison of the bits:
+/// the positive finite non-zero doubles are exactly the bit patterns
+/// `1 ..= f64::MAX.to_bits()`. LLVM lowers `x > 0.0 && x.is_finite()` to an
+/// integer classification of some 25 instructions; in `Bipennate::close`'s
+/// Newton loop that was a third of the model's cost.
+#[inline(always)]
+pub fn positive_finite(x: f64) -> bool {
+    x.to_bits().wrapping_sub(1) < f64::MAX.to_bits()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::positive_finite;
+
+    #[test]
+    fn positive_finite_is_greater_than_zero_and_finite() {
+        let cases = [
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            f64::MIN_POSITIVE / 4.0, // subnormal
+            5e-324,
+            -5e-324,
+            1.0,
+            -1.0,
+            f64::MAX,
+            f64::MIN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            -f64::NAN,
+            f64::from_bits(0x7ff0_0000_0000_0001), // signalling NaN
+        ];
+        for x in cases {
+            assert_eq!(
+                positive_finite(x),
+                x > 0.0 && x.is_finite(),
+                "{x:e} ({:#x})",
+                x.to_bits()
+            );
+        }
+    }
+}
