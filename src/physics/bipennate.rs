@@ -107,6 +107,7 @@ impl Bipennate {
     /// Solves eqs (10) and (11) together (eq 9 and the level-1 kinematics for
     /// N levels) for (Δx, ε) by Newton's method on q = l/l0 = 1 − ε, from
     /// q = 1; returns the point and its sensitivities.
+    #[inline(always)]
     pub fn close(&self, sigma: f64, modulus: f64, load: f64) -> Result<Closure, NoEquilibrium> {
         let net = self.net(sigma, load);
         let mut q = 1.0;
@@ -146,6 +147,7 @@ impl Bipennate {
         modulus * q * self.cos * self.cos - sigma * self.sin2 - sigma * q * self.upper_geometric
     }
 
+    #[inline(always)]
     fn sensitivities(&self, q: f64, sigma: f64, modulus: f64, net: f64) -> Closure {
         let c = self.cos;
         let s2 = self.sin2;

@@ -165,6 +165,7 @@ impl Model {
     }
 
     /// Evaluates the model on a given kinetic branch.
+    #[inline(always)]
     pub fn point_on(&self, kin: &Kinetics, t: f64, y: &State) -> Result<Point, NoEquilibrium> {
         let u = self.inputs.at(t);
         let (temp, sigma) = (y[slot::TEMPERATURE], y[slot::STRESS] * STRESS_SCALE);
@@ -199,6 +200,7 @@ impl Model {
     }
 
     /// Evaluates the model on its current branch.
+    #[inline(always)]
     pub fn point(&self, t: f64, y: &State) -> Result<Point, NoEquilibrium> {
         self.point_on(&self.kinetics, t, y)
     }

@@ -48,17 +48,21 @@ impl LuScalar for Complex<f64> {
 /// multiplies instead of divides). `piv[k]` is the row swapped with row `k`.
 /// Returns `false` if a pivot is zero or not finite (the matrix is then
 /// unusable).
+///
+/// Works on the column-major array behind the matrix (`m[column][row]`):
+/// nalgebra's `(row, column)` indexing kept a bounds check on every access.
 pub fn factor<T: LuScalar, const N: usize>(
     a: &mut SMatrix<T, N, N>,
     piv: &mut SVector<usize, N>,
 ) -> bool {
+    let m = &mut a.data.0;
     for k in 0..N {
         let mut p = k;
-        let mut best = a[(k, k)].magnitude();
+        let mut best = m[k][k].magnitude();
         for i in k + 1..N {
-            let m = a[(i, k)].magnitude();
-            if m > best {
-                best = m;
+            let v = m[k][i].magnitude();
+            if v > best {
+                best = v;
                 p = i;
             }
         }
@@ -67,17 +71,19 @@ pub fn factor<T: LuScalar, const N: usize>(
             return false;
         }
         if p != k {
-            a.swap_rows(p, k);
+            for column in m.iter_mut() {
+                column.swap(p, k);
+            }
         }
-        let inv = a[(k, k)].recip();
-        a[(k, k)] = inv;
+        let inv = m[k][k].recip();
+        m[k][k] = inv;
         for i in k + 1..N {
-            a[(i, k)] = a[(i, k)] * inv;
+            m[k][i] = m[k][i] * inv;
         }
         for j in k + 1..N {
-            let akj = a[(k, j)];
+            let akj = m[j][k];
             for i in k + 1..N {
-                a[(i, j)] = a[(i, j)] - a[(i, k)] * akj;
+                m[j][i] = m[j][i] - m[k][i] * akj;
             }
         }
     }
@@ -91,23 +97,25 @@ pub fn solve<T: LuScalar, const N: usize>(
     piv: &SVector<usize, N>,
     b: &mut SVector<T, N>,
 ) {
+    let m = &a.data.0;
+    let x = &mut b.data.0[0];
     for k in 0..N {
         let p = piv[k];
         if p != k {
-            b.swap_rows(p, k);
+            x.swap(p, k);
         }
     }
     for j in 0..N {
-        let bj = b[j];
+        let xj = x[j];
         for i in j + 1..N {
-            b[i] = b[i] - a[(i, j)] * bj;
+            x[i] = x[i] - m[j][i] * xj;
         }
     }
     for j in (0..N).rev() {
-        let xj = b[j] * a[(j, j)];
-        b[j] = xj;
+        let xj = x[j] * m[j][j];
+        x[j] = xj;
         for i in 0..j {
-            b[i] = b[i] - a[(i, j)] * xj;
+            x[i] = x[i] - m[j][i] * xj;
         }
     }
 }
