@@ -40,8 +40,9 @@ if command -v valgrind >/dev/null; then
         valgrind --tool="$1" --"$1"-out-file="$2" --num-callers=40 "$py" tests/python/bench_steps.py \
             --guid "$guid" --so "x=$3" --case "$4" >/dev/null 2>&1
     }
-    per_step() { # count of case 1ms, count of case none -> per step, 2 decimals
-        printf '%d.%02d' $((($1 - $2) / 50000)) $((($1 - $2) % 50000 * 100 / 50000))
+    per_step() { # count of a case, count of case none[, steps: 50000] -> per step, 2 decimals
+        local n=${3:-50000}
+        printf '%d.%02d' $((($1 - $2) / n)) $((($1 - $2) % n * 100 / n))
     }
     # dhat's JSON -> the blocks allocated with a frame of the FMU binary on
     # the stack (its code and the Rust std linked into it), and all blocks
@@ -52,14 +53,18 @@ lib = os.path.basename(sys.argv[2])
 mine = lambda p: any(lib in d["ftbl"][f] or ": fmi2" in d["ftbl"][f] for f in p["fs"])
 print(sum(p["tbk"] for p in d["pps"] if mine(p)), sum(p["tbk"] for p in d["pps"]))'
     out=$(mktemp)
-    printf '\n== instructions per step (callgrind; case 1ms minus case none, over 50000 steps; Python loop and fmi2SetReal included) ==\n'
+    printf '\n== instructions per step (callgrind; a case minus case none, over its steps; Python loop and fmi2SetReal included) ==\n'
     for pair in "ours=$so" ${BASELINE_SO:+"baseline=$BASELINE_SO"} "trivial=$trivial"; do
-        n=()
-        for case in 1ms none; do
+        declare -A n=()
+        for case in none 1ms 60s-day 900s-month; do
             steps callgrind "$out" "${pair#*=}" "$case"
-            n+=("$(awk '/^totals:/ {print $2}' "$out")")
+            n[$case]=$(awk '/^totals:/ {print $2}' "$out")
         done
-        echo "${pair%%=*}: $(per_step "${n[@]}") per step"
+        ms=$(per_step "${n[1ms]}" "${n[none]}")
+        month=$(per_step "${n[900s-month]}" "${n[none]}" 2880)
+        echo "${pair%%=*}: 1 ms $ms, 60 s day $(per_step "${n[60s-day]}" "${n[none]}" 1440)," \
+            "900 s month $month per step; 900 s / 1 ms = $(python3 -c "print(f'{$month / $ms:.2f}')")x"
+        unset n
     done
     printf '\n== heap allocations per step (dhat; case 1ms minus case none, over 50000 steps of one fmi2SetReal + one fmi2DoStep) ==\n'
     for pair in "ours=$so" ${BASELINE_SO:+"baseline=$BASELINE_SO"} "trivial=$trivial"; do

@@ -8,8 +8,9 @@ temperature). Needs only ctypes. Prints, asserts nothing.
 
 Usage: python bench_steps.py --so ours=PATH [--so trivial=PATH ...]
          [--guid GUID] [--repeat N] [--case NAME]   (--case: one case, once,
-         for callgrind: the instructions of case 1ms minus those of case
-         none, over 50000, are one step's, Python's loop included)
+         for callgrind: the instructions of a case minus those of case none,
+         over its steps (1ms 50000, 60s-day 1440, 900s-month 2880), are one
+         step's, Python's loop included)
 """
 
 import argparse
@@ -135,20 +136,24 @@ def main():
         return
     print(f"raw ctypes, one fmi2SetReal + one fmi2DoStep per step; best of {args.repeat}; us per step")
     print(f"{'case':<12}" + "".join(f"{label:>14}" for label, _ in sos) + "   (ratio to the last column)")
+    rows = {}
     for case, fn in CASES.items():
         if case == "none":
             continue
         row = []
         for label, so in sos:
             best = math.inf
-            for _ in range(args.repeat if case != "900s-month" else 1):
+            for _ in range(args.repeat):
                 fmu = Raw(so, args.guid)
                 elapsed, n = fn(fmu)
                 fmu.close()
                 best = min(best, elapsed / n * 1e6)
             row.append(best)
+        rows[case] = row
         ratios = " ".join(f"{r / row[-1]:.2f}x" for r in row[:-1])
         print(f"{case:<12}" + "".join(f"{r:>14.2f}" for r in row) + f"   {ratios}")
+    print(f"{'900s / 1ms':<12}" + "".join(f"{m / p:>13.2f}x" for m, p in zip(rows["900s-month"], rows["1ms"]))
+          + "   (a 900 s step of the month over a 1 ms step of the paper protocol)")
     for span in (1e6, 1e7):
         for label, so in sos:
             fmu = Raw(so, args.guid)
