@@ -45,6 +45,15 @@ export CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16
 # A prefix of our own (first start ~20 s); Z: maps / so the shim's folder
 # is reachable as a Unix path.
 export WINEPREFIX=$target_dir/wineprefix WINEDEBUG=-all WINEPATH=$shim_dir
+# One wineserver for the whole run, kept until the end: under double load a
+# run failed once as the server of one test executable exited while the next
+# executable started.
+wineserver=$(command -v wineserver || { [ -x /usr/lib/wine/wineserver64 ] && echo /usr/lib/wine/wineserver64; } || true)
+if [ -n "$wineserver" ]; then
+    mkdir -p "$WINEPREFIX"
+    "$wineserver" -p
+    trap '"$wineserver" -k 2>/dev/null || true' EXIT
+fi
 /usr/bin/time -f "test-win64-wine: wall %e s, CPU %U s user + %S s sys" \
     nice cargo test -p sma-actuator --release --target x86_64-pc-windows-gnu \
     --manifest-path "$manifest" "${args[@]}"

@@ -59,8 +59,8 @@ pub fn factor<T: LuScalar, const N: usize>(
     for k in 0..N {
         let mut p = k;
         let mut best = m[k][k].magnitude();
-        for i in k + 1..N {
-            let v = m[k][i].magnitude();
+        for (i, v) in m[k].iter().enumerate().skip(k + 1) {
+            let v = v.magnitude();
             if v > best {
                 best = v;
                 p = i;
@@ -77,13 +77,15 @@ pub fn factor<T: LuScalar, const N: usize>(
         }
         let inv = m[k][k].recip();
         m[k][k] = inv;
-        for i in k + 1..N {
-            m[k][i] = m[k][i] * inv;
+        for v in &mut m[k][k + 1..] {
+            *v = *v * inv;
         }
-        for j in k + 1..N {
-            let akj = m[j][k];
-            for i in k + 1..N {
-                m[j][i] = m[j][i] - m[k][i] * akj;
+        let (left, right) = m.split_at_mut(k + 1);
+        let lower = &left[k][k + 1..];
+        for column in right {
+            let akj = column[k];
+            for (v, &l) in column[k + 1..].iter_mut().zip(lower) {
+                *v = *v - l * akj;
             }
         }
     }
@@ -106,16 +108,17 @@ pub fn solve<T: LuScalar, const N: usize>(
         }
     }
     for j in 0..N {
-        let xj = x[j];
-        for i in j + 1..N {
-            x[i] = x[i] - m[j][i] * xj;
+        let (head, tail) = x.split_at_mut(j + 1);
+        let xj = head[j];
+        for (xi, &l) in tail.iter_mut().zip(&m[j][j + 1..]) {
+            *xi = *xi - l * xj;
         }
     }
     for j in (0..N).rev() {
         let xj = x[j] * m[j][j];
         x[j] = xj;
-        for i in 0..j {
-            x[i] = x[i] - m[j][i] * xj;
+        for (xi, &u) in x[..j].iter_mut().zip(&m[j][..j]) {
+            *xi = *xi - u * xj;
         }
     }
 }
