@@ -165,6 +165,9 @@ impl Model {
     }
 
     /// Evaluates the model on a given kinetic branch.
+    // Inlined (with `point` and `Bipennate::close`): the right-hand side reads
+    // a few fields of the Point, and the compiler then builds only those
+    // (10 % of a building month's instructions; the results are the same bits).
     #[inline(always)]
     pub fn point_on(&self, kin: &Kinetics, t: f64, y: &State) -> Result<Point, NoEquilibrium> {
         let u = self.inputs.at(t);
