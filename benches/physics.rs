@@ -4,9 +4,11 @@
 //! step, internal solver steps and rejections per communication step, and heap
 //! allocations per step (counted by a global allocator); the same for a day
 //! of 60 s steps and a month of 900 s steps of a building master (5 V in two
-//! 900 s windows a day, the ambient set anew every step); one step of 1e6 s
-//! and 1e7 s at 0 V; then the cost of the FMU's C boundary
-//! ([`fmi_boundary`]). Never asserts time.
+//! 900 s windows a day, the ambient set anew every step), and the month once
+//! more at rtol 1e-6 (a building master's tolerance) with its largest
+//! deviations from the rtol 1e-8 month; one step of 1e6 s and 1e7 s at 0 V;
+//! then the cost of the FMU's C boundary ([`fmi_boundary`]). Never asserts
+//! time.
 
 mod fmi_boundary;
 
@@ -52,7 +54,7 @@ fn run(step: f64, params: Parameters) -> Figures {
         ..Protocol::default()
     };
     let grid = protocol.grid();
-    let mut a = Actuator::new(params, config()).expect("valid");
+    let mut a = Actuator::new(params, config(1e-8)).expect("valid");
     let ambient = params.ambient_temperature;
     let mut sink = 0.0;
     let before = ALLOCATIONS.load(Ordering::Relaxed);
@@ -83,10 +85,22 @@ fn run(step: f64, params: Parameters) -> Figures {
     }
 }
 
-/// `step`-second steps for `days` (see the module doc).
-fn building(step: f64, days: f64, params: Parameters) -> Figures {
-    let mut a = Actuator::new(params, config()).expect("valid");
+/// Wire temperature (K), stroke (m) and muscle force (N) after a step.
+type Sample = [f64; 3];
+
+/// `step`-second steps for `days` (see the module doc) at tolerance `rtol`,
+/// the outputs after each step into `trace` (reserved before the count).
+fn building(
+    step: f64,
+    days: f64,
+    params: Parameters,
+    rtol: f64,
+    trace: &mut Vec<Sample>,
+) -> Figures {
+    let mut a = Actuator::new(params, config(rtol)).expect("valid");
     let n = (days * 86400.0 / step).round() as u64;
+    trace.clear();
+    trace.reserve(n as usize);
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     let start = Instant::now();
     for k in 0..n {
@@ -100,7 +114,8 @@ fn building(step: f64, days: f64, params: Parameters) -> Figures {
         };
         a.set_inputs(inputs).expect("finite");
         a.advance_to(t + step).expect("runs");
-        std::hint::black_box(a.outputs());
+        let o = a.outputs();
+        trace.push([o.wire_temperature, o.stroke, o.muscle_force]);
     }
     let wall = start.elapsed().as_secs_f64();
     let stats = a.stats();
@@ -113,12 +128,24 @@ fn building(step: f64, days: f64, params: Parameters) -> Figures {
     }
 }
 
-fn config() -> SolverConfig {
+/// The FMU's setting: `relative_tolerance` is also the absolute one.
+fn config(rtol: f64) -> SolverConfig {
     SolverConfig {
-        rtol: 1e-8,
-        atol: 1e-8,
+        rtol,
+        atol: rtol,
         ..SolverConfig::default()
     }
+}
+
+/// Largest |a − b| of each output over two traces of the same steps.
+fn largest_deviation(a: &[Sample], b: &[Sample]) -> Sample {
+    let mut d = [0.0f64; 3];
+    for (x, y) in a.iter().zip(b) {
+        for i in 0..3 {
+            d[i] = d[i].max((x[i] - y[i]).abs());
+        }
+    }
+    d
 }
 
 fn print_row(label: &str, f: &Figures) {
@@ -151,11 +178,26 @@ fn main() {
         print_row(&format!("{step}s"), &f);
     }
     println!("building master, 5 V twice a day for 900 s, ambient 293.15 K ± 5 K set every step");
-    let _ = building(900.0, 1.0, params);
-    print_row("60s day", &building(60.0, 1.0, params));
-    print_row("900s month", &building(900.0, 30.0, params));
+    let (mut tight, mut loose) = (Vec::new(), Vec::new());
+    let _ = building(900.0, 1.0, params, 1e-8, &mut tight);
+    print_row("60s day", &building(60.0, 1.0, params, 1e-8, &mut tight));
+    print_row(
+        "900s month",
+        &building(900.0, 30.0, params, 1e-8, &mut tight),
+    );
+    print_row(
+        "rtol 1e-6",
+        &building(900.0, 30.0, params, 1e-6, &mut loose),
+    );
+    let [dt, dx, df] = largest_deviation(&tight, &loose);
+    let peak = tight.iter().map(|s| s[2].abs()).fold(0.0, f64::max);
+    println!(
+        "  the month at rtol 1e-6 against rtol 1e-8, largest over its {} steps: \
+         |ΔT| {dt:.2e} K, |Δstroke| {dx:.2e} m, |Δforce| {df:.2e} N (peak force {peak:.3} N)",
+        tight.len()
+    );
     for span in [1e6, 1e7] {
-        let mut a = Actuator::new(params, config()).expect("valid");
+        let mut a = Actuator::new(params, config(1e-8)).expect("valid");
         let start = Instant::now();
         let r = a.advance_to(span);
         let wall = start.elapsed().as_secs_f64();

@@ -4,7 +4,8 @@
 #    build (BASELINE_SO=path/to/libsma_actuator.so) and the trivial Dahlquist
 #    FMU (benches/trivial_fmu, built here with rustc, never shipped), at
 #    1 ms / 10 ms / 100 ms (paper protocol), a day of 60 s and a month of
-#    900 s steps, and one doStep of 1e6 s and 1e7 s;
+#    900 s steps (and the month at the tolerance 1e-6 a master may set), and
+#    one doStep of 1e6 s and 1e7 s;
 # 2. instructions per step (callgrind) and heap allocations per step (dhat),
 #    if valgrind is there (through the ctypes loop; dhat: the blocks allocated
 #    under the FMU binary's own frames, and the whole process's);
@@ -56,14 +57,16 @@ print(sum(p["tbk"] for p in d["pps"] if mine(p)), sum(p["tbk"] for p in d["pps"]
     printf '\n== instructions per step (callgrind; a case minus case none, over its steps; Python loop and fmi2SetReal included) ==\n'
     for pair in "ours=$so" ${BASELINE_SO:+"baseline=$BASELINE_SO"} "trivial=$trivial"; do
         declare -A n=()
-        for case in none 1ms 60s-day 900s-month; do
+        for case in none 1ms 60s-day 900s-month 900s-tol1e-6; do
             steps callgrind "$out" "${pair#*=}" "$case"
             n[$case]=$(awk '/^totals:/ {print $2}' "$out")
         done
         ms=$(per_step "${n[1ms]}" "${n[none]}")
         month=$(per_step "${n[900s-month]}" "${n[none]}" 2880)
+        loose=$(per_step "${n[900s-tol1e-6]}" "${n[none]}" 2880)
         echo "${pair%%=*}: 1 ms $ms, 60 s day $(per_step "${n[60s-day]}" "${n[none]}" 1440)," \
-            "900 s month $month per step; 900 s / 1 ms = $(python3 -c "print(f'{$month / $ms:.2f}')")x"
+            "900 s month $month per step; 900 s / 1 ms = $(python3 -c "print(f'{$month / $ms:.2f}')")x;" \
+            "at tolerance 1e-6 $loose, $(python3 -c "print(f'{$loose / $ms:.2f}')")x"
         unset n
     done
     printf '\n== heap allocations per step (dhat; case 1ms minus case none, over 50000 steps of one fmi2SetReal + one fmi2DoStep) ==\n'

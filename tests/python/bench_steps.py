@@ -4,12 +4,15 @@ benches/trivial_fmu): the paper protocol at 1 ms, 10 ms and 100 ms (50 s,
 7 V pulses), a day of 60 s steps and a month of 900 s steps (0 V but for two
 900 s steps a day at 5 V, the ambient set anew every step, a daily swing of
 +-5 K), and one doStep of 1e6 s and of 1e7 s at 0 V (status, time, wire
-temperature). Needs only ctypes. Prints, asserts nothing.
+temperature). The month once more with the tolerance 1e-6 a building master
+may give in fmi2SetupExperiment (the others: none given, the model's 1e-8).
+Needs only ctypes. Prints, asserts nothing.
 
 Usage: python bench_steps.py --so ours=PATH [--so trivial=PATH ...]
          [--guid GUID] [--repeat N] [--case NAME]   (--case: one case, once,
          for callgrind: the instructions of a case minus those of case none,
-         over its steps (1ms 50000, 60s-day 1440, 900s-month 2880), are one
+         over its steps (1ms 50000, 60s-day 1440, 900s-month and 900s-tol1e-6
+         2880), are one
          step's, Python's loop included)
 """
 
@@ -48,12 +51,13 @@ def paper_voltage(t):
 
 
 class Raw:
-    def __init__(self, so, guid):
+    def __init__(self, so, guid, tolerance=None):
         lib = bind(so, Callbacks)
         self.lib = lib
         self.c = lib.fmi2Instantiate(b"bench", 1, guid.encode(), b"file:///tmp", byref(_CB), 0, 0)
         assert self.c, "fmi2Instantiate returned NULL"
-        for status in (lib.fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0),
+        defined = 0 if tolerance is None else 1
+        for status in (lib.fmi2SetupExperiment(self.c, defined, c_double(tolerance or 0.0), 0.0, 0, 0.0),
                        lib.fmi2EnterInitializationMode(self.c), lib.fmi2ExitInitializationMode(self.c)):
             assert status == 0, status
         self.vr = (c_uint * 2)(VOLTAGE, AMBIENT)
@@ -111,7 +115,10 @@ CASES = {
     "100ms": lambda f: paper(f, 1e-1),
     "60s-day": lambda f: building(f, 60.0, 1)[:2],
     "900s-month": lambda f: building(f, 900.0, 30)[:2],
+    "900s-tol1e-6": lambda f: building(f, 900.0, 30)[:2],
 }
+# The tolerance a case gives in fmi2SetupExperiment (none: the model's).
+TOLERANCE = {"900s-tol1e-6": 1e-6}
 
 
 def one_step(fmu, span):
@@ -130,7 +137,7 @@ def main():
     sos = [s.split("=", 1) for s in args.so]
     if args.case:
         for label, so in sos:
-            fmu = Raw(so, args.guid)
+            fmu = Raw(so, args.guid, TOLERANCE.get(args.case))
             print(label, args.case, CASES[args.case](fmu))
             fmu.close()
         return
@@ -144,7 +151,7 @@ def main():
         for label, so in sos:
             best = math.inf
             for _ in range(args.repeat):
-                fmu = Raw(so, args.guid)
+                fmu = Raw(so, args.guid, TOLERANCE.get(case))
                 elapsed, n = fn(fmu)
                 fmu.close()
                 best = min(best, elapsed / n * 1e6)
@@ -154,6 +161,8 @@ def main():
         print(f"{case:<12}" + "".join(f"{r:>14.2f}" for r in row) + f"   {ratios}")
     print(f"{'900s / 1ms':<12}" + "".join(f"{m / p:>13.2f}x" for m, p in zip(rows["900s-month"], rows["1ms"]))
           + "   (a 900 s step of the month over a 1 ms step of the paper protocol)")
+    print(f"{'tol 1e-6':<12}" + "".join(f"{m / p:>13.2f}x" for m, p in zip(rows["900s-tol1e-6"], rows["1ms"]))
+          + "   (the same month at the master's tolerance 1e-6 over the same 1 ms step)")
     for span in (1e6, 1e7):
         for label, so in sos:
             fmu = Raw(so, args.guid)
