@@ -11,9 +11,8 @@ Needs only ctypes. Prints, asserts nothing.
 Usage: python bench_steps.py --so ours=PATH [--so trivial=PATH ...]
          [--guid GUID] [--repeat N] [--case NAME]   (--case: one case, once,
          for callgrind: the instructions of a case minus those of case none,
-         over its steps (1ms 50000, 60s-day 1440, 900s-month and 900s-tol1e-6
-         2880), are one
-         step's, Python's loop included)
+         over its steps (1ms 50000, 60s-day 1440, 900s-month and
+         900s-tol1e-6 2880), are one step's, Python's loop included)
 """
 
 import argparse
