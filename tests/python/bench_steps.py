@@ -107,14 +107,19 @@ def building(fmu, h, days):
     return time.perf_counter() - start, n, bad
 
 
+def month(fmu):
+    """The building month of 900 s steps: (elapsed, steps)."""
+    return building(fmu, 900.0, 30)[:2]
+
+
 CASES = {
     "none": lambda f: (0.0, 1),
     "1ms": lambda f: paper(f, 1e-3),
     "10ms": lambda f: paper(f, 1e-2),
     "100ms": lambda f: paper(f, 1e-1),
     "60s-day": lambda f: building(f, 60.0, 1)[:2],
-    "900s-month": lambda f: building(f, 900.0, 30)[:2],
-    "900s-tol1e-6": lambda f: building(f, 900.0, 30)[:2],
+    "900s-month": month,
+    "900s-tol1e-6": month,
 }
 # The tolerance a case gives in fmi2SetupExperiment (none: the model's).
 TOLERANCE = {"900s-tol1e-6": 1e-6}

@@ -2,6 +2,7 @@
 //! refused with the option, the rule and the value it broke, before any
 //! model code sees it (the model's own checks know no option names).
 
+use sma_actuator::float::positive_finite;
 use std::fmt::Display;
 
 /// `value` must be finite.
@@ -11,8 +12,12 @@ pub fn finite(option: &str, value: f64) -> Result<(), String> {
 
 /// `value` must be > 0 and finite.
 pub fn positive(option: &str, value: f64) -> Result<(), String> {
-    let ok = value > 0.0 && value.is_finite();
-    check(option, ok, "must be > 0 and finite", value)
+    check(
+        option,
+        positive_finite(value),
+        "must be > 0 and finite",
+        value,
+    )
 }
 
 /// `value` must be ≥ 0 and finite.

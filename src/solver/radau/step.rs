@@ -8,6 +8,7 @@ use super::events::crossed;
 use super::newton::NewtonFail;
 use super::radau5::{finite, Radau5};
 use super::run::{Attempt, Right, Run};
+use crate::float::positive_finite;
 use crate::solver::system::{OdeSystem, Outcome, SolverError, MAX_EVENTS};
 use nalgebra::SVector;
 
@@ -147,7 +148,7 @@ impl<const N: usize> Radau5<N> {
         if n_events > 0 && !g_old[..n_events].iter().all(|g| g.is_finite()) {
             return Err(SolverError::NonFinite { t });
         }
-        if self.h_cand <= 0.0 || !self.h_cand.is_finite() {
+        if !positive_finite(self.h_cand) {
             self.h_cand = self.initial_step(y, &f0);
         }
         Ok(Run {
