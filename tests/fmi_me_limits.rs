@@ -145,7 +145,7 @@ fn warn_at_yield_is_one_warning_from_new_discrete_states_and_the_run_goes_on() {
         (event.time - cs).abs()
     );
     assert!((event.time - cs).abs() < AGREEMENT);
-    assert!((25.0..26.0).contains(&cs), "README: 25.4 s, got {cs}");
+    assert!((24.0..25.0).contains(&cs), "README: 24.5 s, got {cs}");
     // The only warning is NewDiscreteStates' at the crossing.
     let w = warnings(&i);
     assert_eq!(w.len(), 1, "{w:?}");

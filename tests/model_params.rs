@@ -198,9 +198,9 @@ fn every_parameter_is_declared_once_with_a_range_and_its_default() {
     names.sort_unstable();
     names.dedup();
     assert_eq!(names.len(), PARAMETERS.len(), "a name declared twice");
-    // 22 reals and 3 validity limits, branches, hierarchy_levels, 3 per
-    // upper level.
-    assert_eq!(PARAMETERS.len(), 25 + 2 + 3 * (MAX_LEVELS - 1));
+    // 22 reals and 3 validity limits, branches, constitutive_law,
+    // hierarchy_levels, 3 per upper level.
+    assert_eq!(PARAMETERS.len(), 25 + 3 + 3 * (MAX_LEVELS - 1));
     for s in PARAMETERS {
         let (lo, hi) = s.range;
         assert!(lo.is_finite() && hi.is_finite() && lo <= hi, "{}", s.name);

@@ -166,6 +166,10 @@ pub struct Variable {
     pub derivative: Option<String>,
     /// The state's nominal magnitude (FMI `nominal`).
     pub nominal: Option<f64>,
+    /// The least and greatest value of an Integer or Enumeration (FMI
+    /// `min`, `max`): the items of a mode switch.
+    pub min: Option<i64>,
+    pub max: Option<i64>,
     /// Set for a parameter of the model (`physics::Parameters`). Not part
     /// of the FMI interface: neither in the XML nor in the GUID.
     #[serde(default, skip_serializing)]
@@ -599,8 +603,30 @@ fn check_start(v: &Variable, case: Case) -> Result<(), String> {
             Err("start out of the fmi2Integer range".into())
         }
         (_, Some(Start::Float(f))) if !f.is_finite() => Err("start must be finite".into()),
-        _ => Ok(()),
+        _ => check_bounds(v),
     }
+}
+
+/// `min`/`max`: an Integer's or Enumeration's only, with min <= start <= max.
+fn check_bounds(v: &Variable) -> Result<(), String> {
+    if v.min.is_none() && v.max.is_none() {
+        return Ok(());
+    }
+    if !matches!(v.type_name.as_str(), "Integer" | "Enumeration") {
+        return Err("`min`/`max` are written for an Integer or Enumeration only".into());
+    }
+    let lo = v.min.unwrap_or(i64::from(i32::MIN));
+    let hi = v.max.unwrap_or(i64::from(i32::MAX));
+    let start = match v.start {
+        Some(Start::Int(i)) => Some(i),
+        _ => None,
+    };
+    if lo > hi || start.is_some_and(|s| !(lo..=hi).contains(&s)) {
+        return Err(format!(
+            "needs min <= start <= max, got {lo}, {start:?}, {hi}"
+        ));
+    }
+    Ok(())
 }
 
 /// A model parameter: an input or parameter, Real or a count (Integer),

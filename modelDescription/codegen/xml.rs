@@ -230,6 +230,12 @@ fn scalar_variable(w: &mut W, spec: &Interface, v: &Variable) -> io::Result<()> 
     if let Some(d) = &v.display_unit {
         typed.push(("displayUnit", d.clone()));
     }
+    if let Some(lo) = v.min {
+        typed.push(("min", lo.to_string()));
+    }
+    if let Some(hi) = v.max {
+        typed.push(("max", hi.to_string()));
+    }
     if let Some(s) = v.start_text() {
         typed.push(("start", s));
     }

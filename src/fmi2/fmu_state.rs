@@ -1,13 +1,14 @@
 //! FMU states: snapshots of an instance's model part, handed to the
 //! importer as opaque pointers, and their byte form.
 //!
-//! Byte form (little endian), version 4 (version 2: the validity limits
+//! Byte form (little endian), version 5 (version 2: the validity limits
 //! moved into the parameters, `limit_action`, `limit_exceeded`, `terminated`;
 //! version 3: Model Exchange keeps the relations of five event indicators,
 //! the state limits among them, and the limits reported at the last event;
 //! the solver's step ahead of the served point and the actuator's `steady`
 //! flag, for integrating ahead; version 4: the solver's first step size
-//! after its last restart, its guess for the next one):
+//! after its last restart, its guess for the next one; version 5: the form
+//! of the constitutive law and its reference temperature):
 //!
 //! | bytes | content                                              |
 //! |-------|------------------------------------------------------|
@@ -31,7 +32,7 @@ use super::variables::GUID;
 /// The first 8 bytes of a serialized state.
 pub const MAGIC: [u8; 8] = *b"SMAFMUS\0";
 /// The format version this FMU writes and reads.
-const VERSION: u32 = 4;
+const VERSION: u32 = 5;
 /// The header's length in bytes: magic, version, GUID hash, payload length,
 /// payload checksum (the payload starts here).
 pub const HEADER: usize = 8 + 4 + 8 + 8 + 8;

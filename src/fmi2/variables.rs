@@ -177,6 +177,7 @@ pub(crate) fn binding(var: Var) -> Binding {
         Var::MartensiteFinish => Parameter(|s| &mut s.params.martensite_finish),
         Var::AusteniteResistivity => Parameter(|s| &mut s.params.austenite_resistivity),
         Var::MartensiteResistivity => Parameter(|s| &mut s.params.martensite_resistivity),
+        Var::ConstitutiveLaw => Count(|s| &mut s.params.constitutive_law),
         Var::HierarchyLevels => Count(|s| &mut s.params.hierarchy_levels),
         Var::Level2Branches => Count(|s| &mut s.params.levels[0].branches),
         Var::Level2PennationAngle => Parameter(|s| &mut s.params.levels[0].pennation_angle),

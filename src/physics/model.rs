@@ -178,7 +178,8 @@ impl Model {
         let closure = self.geometry.close(sigma, modulus, u.load_force)?;
         let resistance = self.wire.resistance(xi);
         let power = joule_power(u.voltage, resistance);
-        let (t_dot, sigma_dot) = self.solve_rates(&fraction, &closure, modulus, power, temp, &u);
+        let (t_dot, sigma_dot) =
+            self.solve_rates(&fraction, &closure, modulus, power, (temp, sigma), &u);
         let xi_dot = fraction.eta_t * t_dot + fraction.eta_sigma * sigma_dot;
         let e_dot = self.law.modulus_slope() * xi_dot;
         let f_dot = self.inputs.rate.load_force;
@@ -212,18 +213,20 @@ impl Model {
     /// for (Ṫ, σ̇), with ξ̇ = η_T Ṫ + η_σ σ̇ (eq 5):
     ///   (m c_p − m ΔH η_T) Ṫ − m ΔH η_σ σ̇ = V²/R − h_T A_c (T − T∞)
     ///   (E k η_T − θ_T) Ṫ + (1 + E ∂ε/∂σ + E k η_σ) σ̇ = −E ∂ε/∂F_L Ḟ_L
-    /// where k = ε_L + ∂ε/∂E · dE/dξ.
+    /// where k is the law's coefficient of ξ̇ ([`Constitutive::xi_coefficient`]).
     fn solve_rates(
         &self,
         fr: &Fraction,
         cl: &Closure,
         modulus: f64,
         power: f64,
-        temp: f64,
+        (temp, sigma): (f64, f64),
         u: &Inputs,
     ) -> (f64, f64) {
         let latent = self.wire.latent;
-        let k = self.law.max_strain + cl.d_strain_d_modulus * self.law.modulus_slope();
+        let k = self
+            .law
+            .xi_coefficient(cl.d_strain_d_modulus, modulus, sigma, temp);
         let a11 = self.wire.heat_capacity - latent * fr.eta_t;
         let a12 = -latent * fr.eta_sigma;
         let a21 = modulus * k * fr.eta_t - self.law.theta;

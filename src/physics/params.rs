@@ -67,6 +67,9 @@ pub struct Parameters {
     pub austenite_resistivity: f64,
     /// r_M: electrical resistivity of martensite (Ω·m).
     pub martensite_resistivity: f64,
+    /// The form of the constitutive law: 1 integrated, 2 paper_rate (eq 2 as
+    /// printed); see [`ConstitutiveLaw`].
+    pub constitutive_law: u32,
     /// N: number of hierarchy levels (1 = the paper's bipennate actuator).
     pub hierarchy_levels: u32,
     /// Levels 2..=N (index 0 is level 2): each holds level-(k−1) actuators
@@ -78,6 +81,45 @@ pub struct Parameters {
     pub max_wire_temperature: f64,
     /// Validity limit: highest |voltage| (V).
     pub max_voltage: f64,
+}
+
+/// Which form of the constitutive law the model integrates (the FMU's
+/// Integer parameter `constitutive_law`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ConstitutiveLaw {
+    /// 1: σ = E(ξ) ε_e + θ_T (T − T₀) as a function of the state, integrated
+    /// in rate form; closed cycles close (the default).
+    Integrated,
+    /// 2: eq (2) as the paper prints it, σ̇ = E(ξ)(ε̇ − ε_L ξ̇) + θ_T Ṫ; the
+    /// cold state drifts a little with every cycle.
+    PaperRate,
+}
+
+impl ConstitutiveLaw {
+    /// The law of an FMI code (1 integrated, 2 paper_rate), if it is one.
+    pub fn from_code(code: u32) -> Option<Self> {
+        match code {
+            1 => Some(Self::Integrated),
+            2 => Some(Self::PaperRate),
+            _ => None,
+        }
+    }
+
+    /// The law's FMI code (the value of `constitutive_law`).
+    pub fn code(self) -> u32 {
+        match self {
+            Self::Integrated => 1,
+            Self::PaperRate => 2,
+        }
+    }
+
+    /// The law's name as users write it (`integrated`, `paper_rate`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Integrated => "integrated",
+            Self::PaperRate => "paper_rate",
+        }
+    }
 }
 
 /// Most hierarchy levels the model supports.
@@ -228,11 +270,25 @@ impl Parameters {
             / (self.wire_area() * self.force_factor())
     }
 
+    /// The form of the constitutive law of a validated set.
+    pub fn law(&self) -> ConstitutiveLaw {
+        ConstitutiveLaw::from_code(self.constitutive_law).unwrap_or(ConstitutiveLaw::Integrated)
+    }
+
     fn check(&self) -> Result<(), ParameterError> {
         for (name, value) in self.reals() {
             if !value.is_finite() {
                 return Err(err(name, format!("must be a finite number, got {value}")));
             }
+        }
+        if ConstitutiveLaw::from_code(self.constitutive_law).is_none() {
+            return Err(err(
+                "constitutive_law",
+                format!(
+                    "must be 1 (integrated) or 2 (paper_rate), got {}",
+                    self.constitutive_law
+                ),
+            ));
         }
         positive("wire_diameter", self.wire_diameter)?;
         positive("wire_length", self.wire_length)?;

@@ -1,7 +1,9 @@
 //! The paper's cycle-2 figures under the measured-resistance reading
 //! (150 N, 94 °C, 106 MPa, 270 µm, ξ_min 0.91): the gap of the landed model
-//! (142.7 N, 94.0 °C, 102.5 MPa, 256.5 µm, 0.911) lies within the rounding
-//! of the paper's printed temperatures (89 and 94 °C, to 1 °C).
+//! (integrated law: 143.0 N, 94.0 °C, 102.7 MPa, 258.2 µm, 0.914; eq 2 as
+//! printed: 142.7 N, 94.0 °C, 102.5 MPa, 256.5 µm, 0.911) lies within the
+//! rounding of the paper's printed temperatures (89 and 94 °C, to 1 °C),
+//! under either form of the constitutive law.
 //!
 //! The peak force is steep in the peak temperature near A_s' (≈ 18 N/°C),
 //! so a cycle 2 that peaks 0.4 °C hotter, still "94 °C" in print, gives the
@@ -10,6 +12,7 @@
 //! 150 N, then checks that both peak temperatures still round to the
 //! paper's and what the other three figures do. No default is changed.
 
+use sma_actuator::physics::params::ConstitutiveLaw;
 use sma_actuator::physics::{Actuator, Parameters, KELVIN_OFFSET};
 use sma_actuator::protocol::{self, CycleFigures, Protocol, Summary};
 use sma_actuator_tools::studies::evaluate::solver_config;
@@ -25,9 +28,10 @@ fn cycles(p: &Parameters) -> Vec<CycleFigures> {
     summary.cycles().to_vec()
 }
 
-fn measured(h_t: f64) -> Parameters {
+fn measured(h_t: f64, law: ConstitutiveLaw) -> Parameters {
     let mut p = Parameters::preset("paper-measured-resistance").unwrap();
     p.convection_coefficient = h_t;
+    p.constitutive_law = law.code();
     p
 }
 
@@ -37,14 +41,29 @@ fn rounds_to(value: f64, printed: f64, unit: f64) -> bool {
 
 #[test]
 fn the_cycle_2_gap_lies_within_the_rounding_of_the_papers_temperatures() {
-    let landed = cycles(&measured(70.0));
-    assert!((landed[1].peak_force - 142.7).abs() < 0.05);
+    // (law, landed cycle-2 force [N], the paper's 106 MPa to within [MPa]):
+    // eq (2) as printed then prints the paper's stress; the integrated law
+    // gives 106.6 MPa, within one unit of the printed digit.
+    for (law, force, stress_within) in [
+        (ConstitutiveLaw::Integrated, 143.0, 1.0),
+        (ConstitutiveLaw::PaperRate, 142.7, 0.5),
+    ] {
+        gap_within_rounding(law, force, stress_within);
+    }
+}
+
+fn gap_within_rounding(law: ConstitutiveLaw, landed_force: f64, stress_within: f64) {
+    let landed = cycles(&measured(70.0, law));
+    assert!(
+        (landed[1].peak_force - landed_force).abs() < 0.05,
+        "{law:?}"
+    );
     let mut h_t = 70.0;
     let mut c = landed;
     while c[1].peak_force < 150.0 {
         h_t -= 0.05;
         assert!(h_t > 65.0, "no h_T near Table 1's reaches 150 N");
-        c = cycles(&measured(h_t));
+        c = cycles(&measured(h_t, law));
     }
     let t = |c: &CycleFigures| c.peak_temperature - KELVIN_OFFSET;
     // The heat balance is within 1 % of Table 1's, and both cycles still
@@ -52,12 +71,16 @@ fn the_cycle_2_gap_lies_within_the_rounding_of_the_papers_temperatures() {
     assert!(h_t > 69.2, "h_T = {h_t}");
     assert!(rounds_to(t(&c[0]), 89.0, 1.0), "{}", t(&c[0]));
     assert!(rounds_to(t(&c[1]), 94.0, 1.0), "{}", t(&c[1]));
-    // Stress and ξ_min then print as the paper's; the stroke is within 1.5 %.
-    assert!(
-        rounds_to(c[1].peak_stress / 1e6, 106.0, 1.0),
-        "{}",
-        c[1].peak_stress
+    println!(
+        "{law:?}: h_T {h_t:.2}, cycle 2 {:.1} N, {:.2} MPa, {:.1} µm, ξ_min {:.4}",
+        c[1].peak_force,
+        c[1].peak_stress / 1e6,
+        c[1].peak_stroke * 1e6,
+        c[1].min_martensite_fraction
     );
+    // Stress and ξ_min then print as the paper's; the stroke is within 1.5 %.
+    let stress = c[1].peak_stress / 1e6;
+    assert!((stress - 106.0).abs() < stress_within, "{stress}");
     assert!(rounds_to(c[1].min_martensite_fraction, 0.91, 0.01));
     let stroke = c[1].peak_stroke * 1e6;
     assert!((stroke - 270.0).abs() < 0.015 * 270.0, "{stroke}");
@@ -67,7 +90,7 @@ fn the_cycle_2_gap_lies_within_the_rounding_of_the_papers_temperatures() {
 fn eq_12_differs_from_the_exact_strain_rate_by_under_half_a_percent() {
     // dε/dΔx of eq (11) exactly, and in eq (12)'s small-stroke form, at
     // the largest cycle-2 stroke of the measured-resistance reading.
-    let p = measured(70.0);
+    let p = measured(70.0, ConstitutiveLaw::Integrated);
     let (l0, ca) = (p.wire_length, p.pennation_angle.cos());
     let dx = cycles(&p)[1].peak_stroke;
     let l = (l0 * l0 + dx * dx - 2.0 * l0 * dx * ca).sqrt();

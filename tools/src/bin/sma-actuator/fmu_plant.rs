@@ -112,8 +112,12 @@ impl Fmu {
             .partition(|(name, _)| *name == "ambient_temperature");
         self.set_reals(&parameters)?;
         let branches = i32::try_from(params.branches)?;
-        let status = self.instance.set_integer(&[vr("branches")?], &[branches]);
-        self.check(status, "fmi2SetInteger(branches)")?;
+        let law = i32::try_from(params.constitutive_law)?;
+        let status = self.instance.set_integer(
+            &[vr("branches")?, vr("constitutive_law")?],
+            &[branches, law],
+        );
+        self.check(status, "fmi2SetInteger(branches, constitutive_law)")?;
         let status = self
             .instance
             .set_integer(&[vr("limit_action")?], &[limit_action]);
