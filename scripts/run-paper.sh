@@ -3,8 +3,10 @@
 # paper's 7 V two-cycle protocol through the .fmu (loaded as an importer
 # loads it), printing the per-cycle table beside the paper's figures: with
 # Table 1's parameters, then with the preset that uses the paper's measured
-# resistance. The preset runs natively too, and the two time series must be
-# bit-identical (the same physics behind both).
+# resistance. Each table has a column per form of the constitutive law:
+# integrated (the default) and paper_rate (eq 2 as printed); the CSVs and
+# plots are of the default. The preset runs natively too, and the two time
+# series must be bit-identical (the same physics behind both).
 #
 # Outputs: target/fmu/SmaBipennateActuator.fmu (every platform whose
 # toolchain is installed), out/*.csv, out/*.png.
@@ -31,11 +33,11 @@ fi
 
 echo
 echo "== Table 1 parameters, through the FMU ($fmu) =="
-"$bin" simulate --fmu "$fmu" --csv out/paper-table1-fmu.csv --plot out/paper-table1-fmu.png
+"$bin" simulate --fmu "$fmu" --compare-laws --csv out/paper-table1-fmu.csv --plot out/paper-table1-fmu.png
 
 echo
 echo "== preset paper-measured-resistance (4.375 Ohm, no latent heat), through the FMU =="
-"$bin" simulate --fmu "$fmu" --preset paper-measured-resistance \
+"$bin" simulate --fmu "$fmu" --preset paper-measured-resistance --compare-laws \
     --csv out/paper-measured-resistance-fmu.csv --plot out/paper-measured-resistance-fmu.png
 
 echo

@@ -91,3 +91,54 @@ fn the_actuator_starts_at_rest_with_the_spring_preload() {
     assert_eq!(o.stress, p.initial_stress());
     assert_eq!(o.wire_temperature, p.ambient_temperature);
 }
+
+/// The main job's table (README, "What the model gives for the paper's
+/// experiment"), both forms of the constitutive law, to its printed digits:
+/// per cycle, peak force [N], peak stress [MPa], peak stroke [µm], ξ_min.
+#[test]
+fn the_main_jobs_table_under_both_laws() {
+    use sma_actuator::physics::params::ConstitutiveLaw::{Integrated, PaperRate};
+    type Cycle = [f64; 4];
+    let rows: [(&str, _, [Cycle; 2]); 4] = [
+        (
+            "table1",
+            Integrated,
+            [[146.7, 104.6, 263.9, 0.9110], [225.4, 146.6, 377.6, 0.8599]],
+        ),
+        (
+            "table1",
+            PaperRate,
+            [[145.1, 103.8, 260.1, 0.9085], [222.6, 145.1, 370.5, 0.8552]],
+        ),
+        (
+            "paper-measured-resistance",
+            Integrated,
+            [[56.9, 56.8, 113.6, 0.9788], [143.0, 102.7, 258.2, 0.9136]],
+        ),
+        (
+            "paper-measured-resistance",
+            PaperRate,
+            [[56.9, 56.8, 113.4, 0.9784], [142.7, 102.5, 256.5, 0.9106]],
+        ),
+    ];
+    for (preset, law, want) in rows {
+        let mut p = Parameters::preset(preset).unwrap();
+        p.constitutive_law = law.code();
+        let (_, cycles, _) = run_paper(p, 1e-8);
+        for (c, w) in cycles.iter().zip(want) {
+            let got = [c.peak_force, c.peak_stress / 1e6, c.peak_stroke * 1e6];
+            for (g, w) in got.into_iter().zip(w) {
+                assert!(
+                    (g - w).abs() <= 0.05,
+                    "{preset} {law:?}: {g} printed as {w}"
+                );
+            }
+            let xi = c.min_martensite_fraction;
+            assert!(
+                (xi - w[3]).abs() <= 0.00005,
+                "{preset} {law:?}: ξ_min {xi} vs {}",
+                w[3]
+            );
+        }
+    }
+}

@@ -40,7 +40,7 @@ def test_readme_snippet_is_quiet_and_gives_the_readme_figure(capfd):
                        output=["muscle_force", "wire_temperature", "stroke"])
     captured = capfd.readouterr()
     assert "missing input" not in captured.out + captured.err
-    assert f"{res['muscle_force'].max():.1f}" == "222.6"
+    assert f"{res['muscle_force'].max():.1f}" == "225.4"
 
 
 def test_generation_date_is_set():

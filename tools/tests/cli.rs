@@ -73,6 +73,56 @@ fn table_rows<'a>(out: &'a str, quantity: &str) -> Vec<Vec<&'a str>> {
 }
 
 #[test]
+fn compare_laws_prints_a_column_per_law_beside_the_papers() {
+    let dir = scratch("laws");
+    let files = |name: &str| {
+        let (csv, png) = (
+            dir.join(format!("{name}.csv")),
+            dir.join(format!("{name}.png")),
+        );
+        (csv, png)
+    };
+    let (csv, png) = files("both");
+    let both = run(&[
+        "simulate",
+        "--compare-laws",
+        "--csv",
+        s(&csv),
+        "--plot",
+        s(&png),
+    ]);
+    assert!(
+        both.status.success(),
+        "{}",
+        String::from_utf8_lossy(&both.stderr)
+    );
+    let out = stdout(&both);
+    assert!(out.contains(
+        "| quantity | cycle | model (integrated) | model (paper_rate) | paper (simulation) |"
+    ));
+    assert!(out.contains("run (integrated constitutive law)"));
+    assert!(out.contains("run (paper_rate constitutive law)"));
+    let (csv2, png2) = files("paper_rate");
+    let alone = run(&[
+        "simulate",
+        "--param",
+        "constitutive_law=2",
+        "--csv",
+        s(&csv2),
+        "--plot",
+        s(&png2),
+    ]);
+    assert!(alone.status.success());
+    let (both, alone) = (stdout(&both), stdout(&alone));
+    let force2 = |text| table_rows(text, "peak force [N]")[1].clone();
+    // Cycle 2: integrated, paper_rate, then the paper's 150 N.
+    let (b, a) = (force2(&both), force2(&alone));
+    assert_eq!(b[3], a[2], "the paper_rate column is the paper_rate run");
+    assert_eq!(b[4], "150");
+    assert_ne!(b[2], b[3], "the laws differ");
+}
+
+#[test]
 fn short_simulation_writes_csv_png_and_table() {
     let dir = scratch("short");
     let (csv, png) = (dir.join("a.csv"), dir.join("a.png"));

@@ -5,6 +5,8 @@ use crate::guard::{Guard, LimitAction};
 use crate::plant::{self, Native, Plant};
 use crate::{csv_out, fmu_plant, panels, params, plot, table};
 use clap::Args;
+use sma_actuator::physics::params::ConstitutiveLaw;
+use sma_actuator::physics::Parameters;
 use sma_actuator::protocol::{Protocol, Sample, Summary};
 use sma_actuator_tools::options;
 use std::error::Error;
@@ -93,6 +95,12 @@ pub struct SimulateArgs {
     /// writes what ran and exits with an error. As the FMU's limit_action.
     #[arg(long, value_enum, default_value_t = LimitAction::Warn)]
     pub limit_action: LimitAction,
+    /// Run the protocol a second time under the other form of the
+    /// constitutive law (integrated / paper_rate, the parameter
+    /// constitutive_law) and print its figures in a column beside; the CSV
+    /// and the plot are of the first run.
+    #[arg(long)]
+    pub compare_laws: bool,
 }
 
 impl SimulateArgs {
@@ -126,6 +134,13 @@ impl SimulateArgs {
     }
 }
 
+/// One run of the protocol: its samples and what the guard saw.
+struct Run {
+    law: ConstitutiveLaw,
+    samples: Vec<Sample>,
+    guard: Guard,
+}
+
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
     args.check()?;
@@ -136,34 +151,24 @@ pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
         file: args.params.as_deref(),
         overrides: &args.overrides,
     })?;
-    let config = plant::solver_config(args.relative_tolerance);
-    let mut plant: Box<dyn Plant> = match &args.fmu {
-        Some(path) => Box::new(fmu_plant::Fmu::load(
-            path,
-            &set.params,
-            args.relative_tolerance,
-            args.limit_action.fmi_value(),
-        )?),
-        None => Box::new(Native::new(set.params, config)?),
-    };
-    let started = std::time::Instant::now();
-    let mut guard = Guard::new(set.params, args.limit_action);
-    let samples = plant::run(plant.as_mut(), &protocol, &mut guard)?;
-    let elapsed = started.elapsed();
-    print_header(&set.name, &protocol, &samples);
-    println!(
-        "run: {}; {} communication points, {:.3} s wall time",
-        plant.describe(),
-        samples.len(),
-        elapsed.as_secs_f64()
-    );
-    print_table(&protocol, &samples);
-    if let Some(line) = guard.summary() {
-        println!("{line}\n");
+    println!("parameter set: {}", set.name);
+    let first = run_once(args, &protocol, set.params)?;
+    print_operating_point(&protocol, &first.samples);
+    let mut runs = vec![first];
+    if args.compare_laws {
+        let mut other = set.params;
+        other.constitutive_law = match set.params.law() {
+            ConstitutiveLaw::Integrated => ConstitutiveLaw::PaperRate,
+            ConstitutiveLaw::PaperRate => ConstitutiveLaw::Integrated,
+        }
+        .code();
+        runs.push(run_once(args, &protocol, other)?);
     }
-    write_csv(&args.csv, &samples)?;
-    write_plot(&args.plot, &set.name, &protocol, &samples)?;
-    match guard.stopped {
+    print_table(&protocol, &runs);
+    let first = &runs[0];
+    write_csv(&args.csv, &first.samples)?;
+    write_plot(&args.plot, &set.name, &protocol, &first.samples)?;
+    match &first.guard.stopped {
         Some(why) => Err(format!(
             "--limit-action discard: the run stopped {why}; the files hold the run up to the \
              last point within the limits"
@@ -173,9 +178,47 @@ pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
     }
 }
 
-/// The parameter set and the electrical operating point at t = 0 (ξ = 1).
-fn print_header(name: &str, protocol: &Protocol, samples: &[Sample]) {
-    println!("parameter set: {name}");
+/// Runs the protocol once, natively or through the .fmu, and says how.
+fn run_once(
+    args: &SimulateArgs,
+    protocol: &Protocol,
+    params: Parameters,
+) -> Result<Run, Box<dyn Error>> {
+    let mut plant: Box<dyn Plant> = match &args.fmu {
+        Some(path) => Box::new(fmu_plant::Fmu::load(
+            path,
+            &params,
+            args.relative_tolerance,
+            args.limit_action.fmi_value(),
+        )?),
+        None => Box::new(Native::new(
+            params,
+            plant::solver_config(args.relative_tolerance),
+        )?),
+    };
+    let started = std::time::Instant::now();
+    let mut guard = Guard::new(params, args.limit_action);
+    let samples = plant::run(plant.as_mut(), protocol, &mut guard)?;
+    let law = params.law();
+    println!(
+        "run ({} constitutive law): {}; {} communication points, {:.3} s wall time",
+        law.name(),
+        plant.describe(),
+        samples.len(),
+        started.elapsed().as_secs_f64()
+    );
+    if let Some(line) = guard.summary() {
+        println!("{line}");
+    }
+    Ok(Run {
+        law,
+        samples,
+        guard,
+    })
+}
+
+/// The electrical operating point at t = 0 (ξ = 1).
+fn print_operating_point(protocol: &Protocol, samples: &[Sample]) {
     // The first sample carries the pulse voltage already (set at t = 0).
     if let Some(first) = samples.first() {
         let o = &first.outputs;
@@ -190,12 +233,23 @@ fn print_header(name: &str, protocol: &Protocol, samples: &[Sample]) {
     }
 }
 
-fn print_table(protocol: &Protocol, samples: &[Sample]) {
-    let mut summary = Summary::new(*protocol);
-    samples.iter().for_each(|s| summary.add(s));
+fn print_table(protocol: &Protocol, runs: &[Run]) {
+    let summaries: Vec<Summary> = runs
+        .iter()
+        .map(|r| {
+            let mut summary = Summary::new(*protocol);
+            r.samples.iter().for_each(|s| summary.add(s));
+            summary
+        })
+        .collect();
+    let cycles: Vec<_> = summaries.iter().map(|s| s.cycles()).collect();
+    let names: Vec<String> = runs
+        .iter()
+        .map(|r| format!("model ({})", r.law.name()))
+        .collect();
     let paper = table::is_paper_protocol(protocol);
     println!();
-    print!("{}", table::render(&table::rows(summary.cycles(), paper)));
+    print!("{}", table::render(&names, &table::rows(&cycles, paper)));
     if !paper {
         println!("(not the paper's 7 V, 10 s on / 15 s off protocol: no paper figures shown)");
     }

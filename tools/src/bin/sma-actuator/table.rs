@@ -1,7 +1,8 @@
 //! The per-cycle table: what the model gives beside what the paper reports.
 //!
 //! Printed as a Markdown table so that it can be pasted into the README as it
-//! is, and parsed back by a test (every row is `| a | b | c | d | e |`).
+//! is, and parsed back by a test (every row is `| a | b | c | … | e |`): one
+//! model column per run (per form of the constitutive law), then the paper's.
 
 use sma_actuator::physics::KELVIN_OFFSET;
 use sma_actuator::protocol::{CycleFigures, Protocol};
@@ -9,22 +10,14 @@ use sma_actuator::protocol::{CycleFigures, Protocol};
 /// Shown where the paper gives no figure.
 pub const NONE: &str = "—";
 
-/// The column headings, in order.
-pub const HEADINGS: [&str; 5] = [
-    "quantity",
-    "cycle",
-    "model",
-    "paper (simulation)",
-    "paper (experiment)",
-];
-
 /// One line of the table, already formatted.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
     pub quantity: &'static str,
     /// `1`, `2`, … or `all` for a figure over the whole run.
     pub cycle: String,
-    pub model: String,
+    /// One value per model column.
+    pub models: Vec<String>,
     pub paper_simulation: &'static str,
     pub paper_experiment: &'static str,
 }
@@ -87,11 +80,12 @@ const QUANTITIES: [Quantity; 5] = [
     (XI_MIN, |c| c.min_martensite_fraction, 4, Overall::Min),
 ];
 
-/// Builds the rows from the per-cycle figures; `with_paper` false leaves the
-/// paper columns empty (a protocol other than the paper's).
-pub fn rows(cycles: &[CycleFigures], with_paper: bool) -> Vec<Row> {
+/// Builds the rows from the per-cycle figures of each run (one model column
+/// each, all of the same protocol); `with_paper` false leaves the paper
+/// columns empty (a protocol other than the paper's).
+pub fn rows(runs: &[&[CycleFigures]], with_paper: bool) -> Vec<Row> {
     let mut out = Vec::new();
-    let mut push = |quantity, cycle: String, model: String| {
+    let mut push = |quantity, cycle: String, models: Vec<String>| {
         let paper = PAPER
             .iter()
             .find(|(q, c, _, _)| *q == quantity && *c == cycle)
@@ -99,49 +93,69 @@ pub fn rows(cycles: &[CycleFigures], with_paper: bool) -> Vec<Row> {
         out.push(Row {
             quantity,
             cycle,
-            model,
+            models,
             paper_simulation: paper.map_or(NONE, |p| p.2),
             paper_experiment: paper.map_or(NONE, |p| p.3),
         });
     };
+    let count = runs.iter().map(|r| r.len()).min().unwrap_or(0);
     for (quantity, value, digits, overall) in QUANTITIES {
-        let values: Vec<f64> = cycles.iter().map(value).collect();
-        for (k, v) in values.iter().enumerate() {
-            push(quantity, (k + 1).to_string(), format!("{v:.digits$}"));
+        let values: Vec<Vec<f64>> = runs
+            .iter()
+            .map(|r| r[..count].iter().map(value).collect())
+            .collect();
+        let text = |v: f64| format!("{v:.digits$}");
+        for k in 0..count {
+            push(
+                quantity,
+                (k + 1).to_string(),
+                values.iter().map(|v| text(v[k])).collect(),
+            );
         }
-        let all = match overall {
+        let all = |v: &Vec<f64>| match overall {
             Overall::No => None,
-            Overall::Max => values.iter().copied().reduce(f64::max),
-            Overall::Min => values.iter().copied().reduce(f64::min),
+            Overall::Max => v.iter().copied().reduce(f64::max),
+            Overall::Min => v.iter().copied().reduce(f64::min),
         };
-        if let Some(v) = all {
-            push(quantity, "all".into(), format!("{v:.digits$}"));
+        if let Some(models) = values.iter().map(all).collect::<Option<Vec<f64>>>() {
+            push(
+                quantity,
+                "all".into(),
+                models.into_iter().map(text).collect(),
+            );
         }
     }
-    for (k, c) in cycles.iter().enumerate().skip(1) {
-        let v = format!("{:.1}", c.start_temperature - KELVIN_OFFSET);
-        push(START_TEMPERATURE, (k + 1).to_string(), v);
+    for k in 1..count {
+        let models = runs
+            .iter()
+            .map(|r| format!("{:.1}", r[k].start_temperature - KELVIN_OFFSET))
+            .collect();
+        push(START_TEMPERATURE, (k + 1).to_string(), models);
     }
     out
 }
 
-/// Renders rows as a Markdown table (heading, rule, one line per row).
-pub fn render(rows: &[Row]) -> String {
-    let mut s = line(&HEADINGS.map(String::from));
-    s.push_str("|---|---:|---:|---:|---:|\n");
+/// Renders rows as a Markdown table (heading, rule, one line per row), with
+/// one model column per name in `models` (e.g. `model (integrated)`).
+pub fn render(models: &[String], rows: &[Row]) -> String {
+    let mut head = vec!["quantity".to_string(), "cycle".to_string()];
+    head.extend(models.iter().cloned());
+    head.extend(["paper (simulation)".into(), "paper (experiment)".into()]);
+    let mut s = line(&head);
+    s.push_str(&format!("|---|{}\n", "---:|".repeat(head.len() - 1)));
     for r in rows {
-        s.push_str(&line(&[
-            r.quantity.to_string(),
-            r.cycle.clone(),
-            r.model.clone(),
+        let mut cells = vec![r.quantity.to_string(), r.cycle.clone()];
+        cells.extend(r.models.iter().cloned());
+        cells.extend([
             r.paper_simulation.to_string(),
             r.paper_experiment.to_string(),
-        ]));
+        ]);
+        s.push_str(&line(&cells));
     }
     s
 }
 
-fn line(cells: &[String; 5]) -> String {
+fn line(cells: &[String]) -> String {
     format!("| {} |\n", cells.join(" | "))
 }
 
@@ -162,20 +176,20 @@ mod tests {
 
     #[test]
     fn rows_carry_paper_figures_and_overall_extremes() {
-        let r = rows(&[figures(80.0), figures(150.0)], true);
+        let r = rows(&[&[figures(80.0), figures(150.0)]], true);
         let find = |q: &str, c: &str| r.iter().find(|x| x.quantity == q && x.cycle == c).unwrap();
-        assert_eq!(find(FORCE, "2").model, "150.0");
+        assert_eq!(find(FORCE, "2").models, ["150.0"]);
         assert_eq!(find(FORCE, "2").paper_simulation, "150");
         assert_eq!(find(FORCE, "1").paper_experiment, "96");
-        assert_eq!(find(XI_MIN, "all").model, "0.9080");
+        assert_eq!(find(XI_MIN, "all").models, ["0.9080"]);
         assert_eq!(find(XI_MIN, "1").paper_simulation, NONE);
         assert_eq!(find(START_TEMPERATURE, "2").paper_experiment, "40");
-        assert_eq!(find(STROKE, "all").model, "250.0");
+        assert_eq!(find(STROKE, "all").models, ["250.0"]);
     }
 
     #[test]
     fn other_protocols_get_no_paper_figures() {
-        let r = rows(&[figures(80.0)], false);
+        let r = rows(&[&[figures(80.0)]], false);
         assert!(r
             .iter()
             .all(|x| x.paper_simulation == NONE && x.paper_experiment == NONE));
@@ -188,10 +202,32 @@ mod tests {
 
     #[test]
     fn render_is_a_markdown_table() {
-        let text = render(&rows(&[figures(80.0), figures(150.0)], true));
+        let text = render(
+            &["model (integrated)".into()],
+            &rows(&[&[figures(80.0), figures(150.0)]], true),
+        );
         let lines: Vec<&str> = text.lines().collect();
-        assert!(lines[0].starts_with("| quantity | cycle | model |"));
+        assert!(lines[0].starts_with("| quantity | cycle | model (integrated) |"));
         assert!(lines.iter().all(|l| l.starts_with('|') && l.ends_with('|')));
         assert!(lines.iter().all(|l| l.matches('|').count() == 6));
+    }
+
+    #[test]
+    fn two_runs_give_two_model_columns_side_by_side() {
+        let names = ["model (integrated)".into(), "model (paper_rate)".into()];
+        let (a, b) = (
+            [figures(80.0), figures(150.0)],
+            [figures(79.0), figures(149.0)],
+        );
+        let r = rows(&[&a, &b], true);
+        let force2 = r
+            .iter()
+            .find(|x| x.quantity == FORCE && x.cycle == "2")
+            .unwrap();
+        assert_eq!(force2.models, ["150.0", "149.0"]);
+        assert_eq!(force2.paper_simulation, "150");
+        let text = render(&names, &r);
+        assert!(text.lines().all(|l| l.matches('|').count() == 7));
+        assert!(text.starts_with("| quantity | cycle | model (integrated) | model (paper_rate) |"));
     }
 }
