@@ -39,6 +39,11 @@ from damper_model import BladeState, Controller, Damper, Linkage, schedule_value
 KELVIN = 273.15
 DEG = math.pi / 180.0
 
+#: The FMU's Integer parameter constitutive_law: 1 integrated (the FMU's
+#: default: closed heat/cool cycles close), 2 paper_rate (eq (2) as the paper
+#: prints it: the cold wire creeps contracted with every cycle).
+LAWS = {"integrated": 1, "paper_rate": 2}
+
 #: The columns of the CSV: (name with unit, description). fmpy's read_csv
 #: wants a plain header line of names, the first one `time`.
 COLUMNS = [
@@ -67,7 +72,7 @@ class Actuator:
     OUTPUTS = ["stroke", "wire_temperature", "muscle_force", "current", "power", "stress",
                "martensite_fraction"]
 
-    def __init__(self, unzipdir, md, name="actuator", parameters=None, start=0.0):
+    def __init__(self, unzipdir, md, name="actuator", parameters=None, start=0.0, law=None):
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
                              modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
@@ -75,6 +80,8 @@ class Actuator:
         self.fmu.setupExperiment(startTime=start)
         for key, value in (parameters or {}).items():
             self.fmu.setReal([self.vr[key]], [value])
+        if law is not None:
+            self.fmu.setInteger([self.vr["constitutive_law"]], [LAWS[law]])
         self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()
         self.time = start
@@ -101,12 +108,12 @@ class Actuator:
 
 # ------------------------------------------------------------------ sizing
 
-def hold_temperature(unzipdir, md, temperature, load, duration=60.0, h=0.05):
+def hold_temperature(unzipdir, md, temperature, load, duration=60.0, h=0.05, law=None):
     """Heats the actuator from ambient under a constant load with a PI
     thermostat on the voltage to `temperature` (K) and returns its outputs
     and compliance at the end: the stroke it gives at that wire temperature
     on the heating branch."""
-    act = Actuator(unzipdir, md, "sizing")
+    act = Actuator(unzipdir, md, "sizing", law=law)
     integral, t = 0.0, 0.0
     while t < duration - 1e-9:
         err = temperature - act.outputs()["wire_temperature"]
@@ -120,7 +127,7 @@ def hold_temperature(unzipdir, md, temperature, load, duration=60.0, h=0.05):
     return out, c
 
 
-def size_linkage(unzipdir, md, damper, design_temperature, velocity, probe_load=100.0):
+def size_linkage(unzipdir, md, damper, design_temperature, velocity, probe_load=100.0, law=None):
     """What the actuator gives at the design wire temperature, and the range
     of linkage ratios G for which the damper opens fully there.
 
@@ -131,8 +138,8 @@ def size_linkage(unzipdir, md, damper, design_temperature, velocity, probe_load=
     lever trades force for travel but keeps the work, so no G opens a damper
     whose torque is above s0^2 / (4 k theta_max).
     """
-    free, compliance = hold_temperature(unzipdir, md, design_temperature, 0.0)
-    loaded, _ = hold_temperature(unzipdir, md, design_temperature, probe_load)
+    free, compliance = hold_temperature(unzipdir, md, design_temperature, 0.0, law=law)
+    loaded, _ = hold_temperature(unzipdir, md, design_temperature, probe_load, law=law)
     s0 = free["stroke"]
     k = (free["stroke"] - loaded["stroke"]) / probe_load
     thetas = np.linspace(0.0, damper.max_angle, 91)
@@ -193,10 +200,18 @@ def parse_schedule(text):
     return pairs
 
 
+def phase(t, period):
+    """t within its period of the repeated set-point schedule (t if none)."""
+    if not period:
+        return t
+    return t - period * math.floor(t / period + 1e-9)
+
+
 def simulate(unzipdir, md, damper, linkage, controller, setpoints, airflow, stop_time, h,
-             substeps=20):
-    """Runs the closed loop; returns the rows of the CSV (display units)."""
-    act = Actuator(unzipdir, md, "damper")
+             substeps=20, law=None, period=None):
+    """Runs the closed loop; returns the rows of the CSV (display units).
+    With `period`, the set-point schedule repeats every `period` s."""
+    act = Actuator(unzipdir, md, "damper", law=law)
     blade = BladeState()
     g = linkage.ratio
     load = 0.0
@@ -208,7 +223,7 @@ def simulate(unzipdir, md, damper, linkage, controller, setpoints, airflow, stop
             out = act.outputs()
             compliance = act.compliance()
             velocity = schedule_value(airflow, t)
-            setpoint = schedule_value(setpoints, t)
+            setpoint = schedule_value(setpoints, phase(t, period))
             angle = blade.theta / DEG
             voltage = controller.voltage(setpoint, angle, out["wire_temperature"], h)
             rows.append([
@@ -252,6 +267,29 @@ def settling(data, setpoints, tolerance):
         tail = seg & (t >= end - 2.0)
         result.append((start, end, value, settle, float(np.mean(np.abs(data[tail, 2] - value)))))
     return result
+
+
+def cycle_ends(data, period, h):
+    """Per whole cycle of a repeated schedule: (cycle, the CSV row of its
+    last step, the row at its end). The set point and the voltage of the
+    last step are the first row's; where the cycle left the blade, the
+    second's."""
+    steps = period / h
+    ends = []
+    for k in range(1, int(data[-1, 0] / period + 1e-9) + 1):
+        i = int(round(k * steps))
+        if i < len(data):
+            ends.append((k, data[i - 1], data[i]))
+    return ends
+
+
+def shown_cycles(n):
+    """1, 2, 5, 10, 20, 50, ... up to n, and n."""
+    shown, m = [], 1
+    while m <= n:
+        shown += [c for c in (m, 2 * m, 5 * m) if c <= n]
+        m *= 10
+    return sorted(set(shown + [n]))
 
 
 def write_csv(path, data):
@@ -325,8 +363,18 @@ def main(argv=None):
                    help="proportional gain [V/deg] (default %(default)s)")
     p.add_argument("--ki", type=float, default=Controller.ki,
                    help="integral gain [V/(deg s)] (default %(default)s)")
+    p.add_argument("--repeat", type=float, default=None, metavar="PERIOD",
+                   help="repeat the set-point schedule every PERIOD s and print where each cycle "
+                        "leaves the blade (e.g. --setpoints 0:45,30:0 --repeat 60 opens and "
+                        "closes once a minute)")
+    p.add_argument("--constitutive-law", choices=list(LAWS), default="integrated",
+                   help="the FMU's constitutive_law: integrated (1, the default: heat/cool "
+                        "cycles close) or paper_rate (2, eq (2) as printed: the cold wire "
+                        "creeps contracted every cycle)")
     p.add_argument("--size-only", action="store_true", help="print the sizing and stop")
     args = p.parse_args(argv)
+    if args.repeat is not None and not args.repeat > 0.0:
+        p.error("--repeat must be > 0")
 
     fmu = pathlib.Path(args.fmu)
     if not fmu.is_file():
@@ -341,12 +389,13 @@ def main(argv=None):
         setpoints = parse_schedule(args.setpoints)
         airflow = parse_schedule(args.airflow)
         v_design = max(v for _, v in airflow)
-        sizing = size_linkage(unzipdir, md, damper, args.design_temperature + KELVIN, v_design)
+        sizing = size_linkage(unzipdir, md, damper, args.design_temperature + KELVIN, v_design,
+                              law=args.constitutive_law)
         print_sizing(sizing, damper, linkage, v_design)
         if args.size_only:
             return 0
         data = simulate(unzipdir, md, damper, linkage, controller, setpoints, airflow,
-                        args.stop_time, args.step)
+                        args.stop_time, args.step, law=args.constitutive_law, period=args.repeat)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -357,7 +406,8 @@ def main(argv=None):
     col = {name: i for i, (name, _) in enumerate(COLUMNS)}
     print(f"{'from [s]':>8} {'to [s]':>7} {'set [deg]':>9} {'settled after [s]':>18} "
           f"{'mean |error| last 2 s [deg]':>28}")
-    for start, end, value, settle, err in settling(data, setpoints, args.tolerance):
+    first = data if args.repeat is None else data[data[:, 0] <= args.repeat + 1e-9]
+    for start, end, value, settle, err in settling(first, setpoints, args.tolerance):
         shown = f"{settle:.1f}" if settle is not None else f"not within {args.tolerance:g} deg"
         print(f"{start:8.1f} {end:7.1f} {value:9.1f} {shown:>18} {err:28.2f}")
     taut = data[:, col["load_force_N"]] > 0
@@ -368,6 +418,17 @@ def main(argv=None):
           f"{np.sum(data[:-1, col['power_W']]) * args.step:.0f} J")
     if defect.size:
         print(f"coupling defect |stroke - theta/G| while taut: at most {defect.max():.2f} um")
+    if args.repeat is not None:
+        ends = cycle_ends(data, args.repeat, args.step)
+        print(f"constitutive_law = {args.constitutive_law}: where each cycle of {args.repeat:g} s "
+              f"leaves the blade")
+        print(f"{'cycle':>6} {'t [s]':>9} {'set [deg]':>9} {'voltage [V]':>11} {'blade [deg]':>11} "
+              f"{'stroke [um]':>11} {'wire [degC]':>11}")
+        for k in shown_cycles(len(ends)):
+            _, last, end = ends[k - 1]
+            print(f"{k:6d} {end[0]:9.1f} {last[col['setpoint_deg']]:9.1f} {last[col['voltage_V']]:11.2f} "
+                  f"{end[col['blade_angle_deg']]:11.3f} {end[col['stroke_um']]:11.2f} "
+                  f"{end[col['wire_temperature_degC']]:11.2f}")
     title = (f"SMA actuator on a {damper.diameter * 1e3:.0f} mm damper, lever {linkage.amplification:g}:1, "
              f"pulley {linkage.pulley_radius * 1e3:g} mm (G = {linkage.ratio:.0f} rad/m)")
     plot(png, data, controller, title)

@@ -149,7 +149,14 @@ class Controller:
     integral: float = 0.0  # V
 
     def voltage(self, setpoint, angle, temperature, dt):
-        """The voltage for the next step (V); angles in degrees."""
+        """The voltage for the next step (V); angles in degrees. A set point
+        of 0 deg (or below) is "closed": no power, the return spring closes
+        the damper, and the integral starts again from zero. (Otherwise the
+        blade reaching the closed stop with the integral still positive
+        would freeze it there: zero error, a few volts held for ever.)"""
+        if setpoint <= 0.0:
+            self.integral = 0.0
+            return 0.0
         error = setpoint - angle
         wanted = self.kp * error + self.integral
         thermal = max(0.0, self.thermal_gain * (self.temperature_limit - temperature))

@@ -87,6 +87,53 @@ def test_damper_thermal_clamp_keeps_the_wire_below_the_limit(fmu, tmp_path):
     assert data["blade_angle_deg"][-1] < 70.0
 
 
+#: Opening to 45 deg and closing once a minute (open 30 s, closed 30 s),
+#: at a 0.1 s communication step: 600 steps a cycle.
+CYCLE_ARGS = ["--setpoints", "0:45,30:0", "--repeat", "60", "--step", "0.1"]
+CYCLE_STEPS = 600
+
+
+def cycles(fmu, out, n, *args):
+    """n open/close cycles; returns (stdout, the CSV, blade angle [deg] at
+    the end of each cycle, at the end of each open half)."""
+    stdout = run([sys.executable, DAMPER, "--fmu", fmu, "--out", out, *CYCLE_ARGS,
+                  "--stop-time", 60 * n, *args])
+    data = read_csv(str(out) + ".csv")
+    ends = np.arange(1, n + 1) * CYCLE_STEPS
+    np.testing.assert_allclose(data["time"][ends], 60.0 * np.arange(1, n + 1))
+    angle = data["blade_angle_deg"]
+    return stdout, data, angle[ends], angle[ends - CYCLE_STEPS // 2]
+
+
+def test_damper_closes_after_every_cycle_under_the_default_law(fmu, tmp_path):
+    # 50 of the README's 1000 cycles (all 1000 end at 0.000 deg too).
+    stdout, data, closed, opened = cycles(fmu, tmp_path / "cycles", 50)
+    assert "constitutive_law = integrated" in stdout
+    assert np.all(np.abs(opened - 45.0) < 2.0), opened
+    # Closed at 0 V: the cold wire is back at its as-built length
+    # (stroke -0.04 um, the cable slack) and the spring holds the blade
+    # on its stop every time.
+    assert np.all(closed < 0.01), closed
+    t = data["time"] % 60.0
+    assert np.all(data["voltage_V"][(t > 30.05) & (t < 59.95)] == 0.0)
+
+
+def test_damper_under_eq_2_as_printed_no_longer_closes(fmu, tmp_path):
+    # constitutive_law = 2: the cold wire creeps contracted with every
+    # cycle and, at 0 V, holds the blade open through the cable: 1.0 deg
+    # after 10 cycles, 4.0 deg after 20 (35 deg after 500, for good).
+    stdout, data, closed, opened = cycles(fmu, tmp_path / "paper", 20,
+                                          "--constitutive-law", "paper_rate")
+    assert "constitutive_law = paper_rate" in stdout
+    assert np.all(np.abs(opened - 45.0) < 2.0), opened
+    assert np.all(closed[:5] < 0.01), closed
+    assert closed[9] == pytest.approx(1.008, abs=0.05)
+    assert closed[19] == pytest.approx(3.972, abs=0.05)
+    assert np.all(np.diff(closed[5:]) > 0.0), closed
+    t = data["time"] % 60.0
+    assert np.all(data["voltage_V"][(t > 30.05) & (t < 59.95)] == 0.0)
+
+
 # ------------------------------------------------------------------ sweep
 
 @pytest.fixture(scope="module")
