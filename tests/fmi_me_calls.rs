@@ -20,7 +20,7 @@ fn status_of<T>(a: Result<T, Status>) -> Status {
 fn the_state_machine_of_model_exchange() {
     let i = me_instance("machine");
     // Instantiated: nominals yes, derivatives and states no.
-    assert_eq!(i.get_nominals(NX), Ok(vec![300.0, 1e8, 1.0, 1.0]));
+    assert_eq!(i.get_nominals(NX), Ok(vec![300.0, 1e8, 1e3, 1e3]));
     assert_eq!(status_of(i.get_derivatives(NX)), Status::Error);
     assert_last(&i, Status::Error, &["fmi2GetDerivatives", "Instantiated"]);
     let mut i = me_instance("machine");
@@ -142,14 +142,19 @@ fn a_load_step_jumps_the_stress_at_an_event() {
     );
 }
 
-/// A state where the reverse start indicator z0 = min(phi, phi_dot) is
-/// exactly 0 while heating (phi = 0 at A_s'): bisects T over floats to the
-/// crossing, then the stress over floats (phi falls as sigma rises) at a
-/// few temperatures just above it, until z0 == 0.0 exactly.
+/// The hysteresis of the kinetic indicators' band term while the relation
+/// is false (rad): the reported z0 is min(phi, phi_dot) - 1e-9.
+const HYSTERESIS: f64 = 1e-9;
+
+/// A state where the raw reverse start indicator z0 = min(phi, phi_dot) is
+/// exactly 0 while heating (phi = 0 at A_s' bit for bit, where CVode's
+/// secant once landed): the reported z0 + 1e-9 is exactly 0 there. Bisects
+/// T over floats to the crossing, then the stress over floats (phi falls
+/// as sigma rises) at a few temperatures just above it.
 fn exact_zero(i: &mut Instance, x: &[f64]) -> Option<[f64; NX]> {
     let mut z = |t: f64, sigma: f64| {
         assert_eq!(i.set_continuous_states(&[t, sigma, x[2], x[3]]), Status::Ok);
-        i.get_event_indicators(NZ).unwrap()[0]
+        i.get_event_indicators(NZ).unwrap()[0] + HYSTERESIS
     };
     let bisect = |f: &mut dyn FnMut(f64) -> f64, mut lo: f64, mut hi: f64| {
         // f(lo) < 0 < f(hi) or the reverse; stops at adjacent floats.
@@ -198,23 +203,27 @@ fn branch(i: &Instance) -> i32 {
 }
 
 #[test]
-fn an_importer_stopping_exactly_at_zero_from_below_has_not_crossed() {
+fn an_exact_zero_at_the_switching_value_is_not_a_root_the_importer_can_land_on() {
     let mut i = me_continuous("zero");
     assert_eq!(i.enter_event_mode(), Status::Ok);
     assert_eq!(i.set_real(&[vr::VOLTAGE], &[7.0]), Status::Ok);
     i.new_discrete_states().unwrap();
     assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
     let x = i.get_continuous_states(NX).unwrap();
-    let x0 = exact_zero(&mut i, &x).expect("a state where z0 is exactly 0");
-    // z0 = 0 coming from z0 < 0: still in the domain z <= 0, no event.
+    let x0 = exact_zero(&mut i, &x).expect("a state where the raw z0 is exactly 0");
+    // At T = A_s' bit for bit the raw indicator is 0.0: still the domain
+    // z <= 0 (FMI 2.0: not a crossing), and the reported one is -1e-9, so
+    // an integrator's root finder cannot stop here and re-arm past it
+    // with the crossing unreported.
     assert_eq!(i.set_continuous_states(&x0), Status::Ok);
-    assert_eq!(i.get_event_indicators(NZ).unwrap()[0], 0.0);
+    assert_eq!(i.get_event_indicators(NZ).unwrap()[0], -HYSTERESIS);
     assert_eq!(i.completed_integrator_step(true), Ok((false, false)));
     assert_eq!(i.enter_event_mode(), Status::Ok);
     i.new_discrete_states().unwrap();
     assert_eq!(branch(&i), 0, "z = 0 from below is not a crossing");
     assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
-    // Past zero, z0 > 0: the crossing, the reverse transformation starts.
+    // Where the reported indicator is past zero the raw one is past 1e-9
+    // rad: the crossing, the reverse transformation starts.
     let above = [x0[0] + 1e-6, x0[1], x0[2], x0[3]];
     assert_eq!(i.set_continuous_states(&above), Status::Ok);
     assert!(i.get_event_indicators(NZ).unwrap()[0] > 0.0);
@@ -224,6 +233,27 @@ fn an_importer_stopping_exactly_at_zero_from_below_has_not_crossed() {
     assert_eq!(branch(&i), 1);
     // The memory value keeps xi continuous across the switch.
     assert_eq!(i.get_real(&[vr::MARTENSITE_FRACTION]).unwrap()[0], xi);
+    // The new relation is true, its reported value clear of zero by 1e-9.
+    assert!(i.get_event_indicators(NZ).unwrap()[0] > HYSTERESIS);
+}
+
+#[test]
+fn an_integrator_step_over_a_switching_value_asks_for_the_event() {
+    // The safety net for importers that miss a root: a step that ends
+    // past A_s' (the raw relation changed) asks for an event.
+    let mut i = me_continuous("net");
+    assert_eq!(i.enter_event_mode(), Status::Ok);
+    assert_eq!(i.set_real(&[vr::VOLTAGE], &[7.0]), Status::Ok);
+    i.new_discrete_states().unwrap();
+    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
+    let x = i.get_continuous_states(NX).unwrap();
+    let x0 = exact_zero(&mut i, &x).expect("A_s'");
+    let past = [x0[0] + 0.5, x0[1], x0[2], x0[3]];
+    assert_eq!(i.set_continuous_states(&past), Status::Ok);
+    assert_eq!(i.completed_integrator_step(true), Ok((true, false)));
+    assert_eq!(i.enter_event_mode(), Status::Ok);
+    i.new_discrete_states().unwrap();
+    assert_eq!(branch(&i), 1, "taken late, not lost");
 }
 
 #[test]

@@ -270,9 +270,11 @@ fn get_derivatives_and_indicators_never_report_a_limit() {
             assert!(i.get_derivatives(NX).is_ok());
             let z = i.get_event_indicators(NZ).unwrap();
             assert!(z[2] < 0.0 || z[4] < 0.0, "{z:?}");
-            assert_eq!(z[2], 345e6 - state[1]);
-            assert_eq!(z[3], 473.15 - state[0]);
-            assert_eq!(z[4], state[1]);
+            // The margins, with the hysteresis of relations frozen true
+            // (within the limits at the last event): + 0.1 Pa, 1e-9 K.
+            assert_eq!(z[2], 345e6 - state[1] + 0.1);
+            assert_eq!(z[3], 473.15 - state[0] + 1e-9);
+            assert_eq!(z[4], state[1] + 0.1);
         }
         assert!(warnings(&i).is_empty(), "{:?}", warnings(&i));
         assert_eq!(exceeded(&i), 0, "nothing accepted yet");

@@ -84,7 +84,7 @@ fn check_layout(bytes: &[u8]) {
     assert_eq!(&bytes[..8], b"SMAFMUS\0", "magic");
     assert_eq!(
         u32::from_le_bytes(bytes[8..12].try_into().unwrap()),
-        4,
+        5,
         "version"
     );
     assert_eq!(

@@ -88,7 +88,7 @@ pub(crate) enum Binding {
     Branch,
     /// The Integer output `limit_exceeded` (a bit set of limits).
     LimitExceeded,
-    /// The Enumeration parameter `limit_action`.
+    /// The Integer parameter `limit_action` (1 warn, 2 discard).
     LimitAction,
     /// A Real local, from the outputs or the energy account.
     Local(fn(&Outputs, &crate::physics::EnergyBalance) -> f64),

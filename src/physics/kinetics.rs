@@ -218,40 +218,94 @@ pub fn active_branch(
     }
 }
 
+/// A switching function in its parts: positive exactly while there is phase
+/// left to transform and both the band term (rad: how far inside the band)
+/// and the direction term (rad/s: the phase angle's rate, signed so that
+/// positive is the transformation's direction) are. The parts have their
+/// own units, so an importer-side hysteresis offsets each on its own scale
+/// (the FMU's Model Exchange layer).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Switching {
+    pub phase_left: bool,
+    /// rad.
+    pub band: f64,
+    /// rad/s.
+    pub direction: f64,
+}
+
+impl Switching {
+    /// The switching function's value: −1 without phase left, else the
+    /// smaller part.
+    #[inline(always)]
+    pub fn value(&self) -> f64 {
+        if !self.phase_left {
+            return -1.0;
+        }
+        self.band.min(self.direction)
+    }
+
+    /// The value with each part moved by its own offset (rad, rad/s).
+    #[inline(always)]
+    pub fn offset(&self, band: f64, direction: f64) -> f64 {
+        if !self.phase_left {
+            return -1.0;
+        }
+        (self.band + band).min(self.direction + direction)
+    }
+}
+
 /// Positive exactly where the reverse transformation is active; continuous in
 /// the state, so its zero crossings are the switching events.
 pub fn reverse_indicator(xi: f64, phi: f64, phi_dot: f64) -> f64 {
-    if xi <= 0.0 {
-        return -1.0;
+    reverse_switching(xi, phi, phi_dot).value()
+}
+
+/// [`reverse_indicator`] in its parts.
+#[inline(always)]
+pub fn reverse_switching(xi: f64, phi: f64, phi_dot: f64) -> Switching {
+    Switching {
+        phase_left: !(xi <= 0.0),
+        band: phi.min(PI - phi),
+        direction: phi_dot,
     }
-    phi.min(PI - phi).min(phi_dot)
 }
 
 /// Positive exactly where the forward transformation is active.
 pub fn forward_indicator(xi: f64, phi: f64, phi_dot: f64) -> f64 {
-    if xi >= 1.0 {
-        return -1.0;
+    forward_switching(xi, phi, phi_dot).value()
+}
+
+/// [`forward_indicator`] in its parts.
+#[inline(always)]
+pub fn forward_switching(xi: f64, phi: f64, phi_dot: f64) -> Switching {
+    Switching {
+        phase_left: !(xi >= 1.0),
+        band: phi.min(PI - phi),
+        direction: -phi_dot,
     }
-    phi.min(PI - phi).min(-phi_dot)
 }
 
 /// Crosses zero upwards where a reverse transformation starts: at A_s'
 /// while heating, or where heating resumes inside the band. Unlike
 /// [`reverse_indicator`] it stays positive past A_f', so a step that jumps
-/// the whole band still shows the sign change.
-pub fn reverse_start_indicator(xi: f64, phi: f64, phi_dot: f64) -> f64 {
-    if xi <= 0.0 {
-        return -1.0;
+/// the whole band still shows the sign change. In its parts.
+#[inline(always)]
+pub fn reverse_start_switching(xi: f64, phi: f64, phi_dot: f64) -> Switching {
+    Switching {
+        phase_left: !(xi <= 0.0),
+        band: phi,
+        direction: phi_dot,
     }
-    phi.min(phi_dot)
 }
 
 /// Crosses zero upwards where a forward transformation starts: at M_s'
 /// while cooling, or where cooling resumes inside the band; stays positive
-/// below M_f'.
-pub fn forward_start_indicator(xi: f64, phi: f64, phi_dot: f64) -> f64 {
-    if xi >= 1.0 {
-        return -1.0;
+/// below M_f'. In its parts.
+#[inline(always)]
+pub fn forward_start_switching(xi: f64, phi: f64, phi_dot: f64) -> Switching {
+    Switching {
+        phase_left: !(xi >= 1.0),
+        band: PI - phi,
+        direction: -phi_dot,
     }
-    (PI - phi).min(-phi_dot)
 }

@@ -9,7 +9,7 @@
 
 use super::bipennate::{Bipennate, Closure, NoEquilibrium};
 use super::constitutive::Constitutive;
-use super::kinetics::{self, Branch, Fraction, Kinetics, Transformation};
+use super::kinetics::{self, Branch, Fraction, Kinetics, Switching, Transformation};
 use super::params::Parameters;
 use super::wire::{joule_power, Wire};
 use crate::solver::{OdeSystem, MAX_EVENTS};
@@ -275,6 +275,12 @@ impl Model {
     /// whole band (fast heating through a few kelvin) still sees the sign
     /// change at the band's start, and the solver stops there.
     fn switching(&self, p: &Point, y: &State) -> [f64; 2] {
+        self.switching_parts(p, y).map(|s| s.value())
+    }
+
+    /// [`Self::switching`] in its parts (band and direction terms).
+    #[inline(always)]
+    pub fn switching_parts(&self, p: &Point, y: &State) -> [Switching; 2] {
         let tr = &self.transformation;
         let (temp, sigma) = (y[slot::TEMPERATURE], y[slot::STRESS] * STRESS_SCALE);
         let xi = p.fraction.xi;
@@ -285,14 +291,14 @@ impl Model {
         let branch = self.kinetics.branch;
         [
             if branch == Branch::Reverse {
-                kinetics::reverse_indicator(xi, phi_a, phi_a_dot)
+                kinetics::reverse_switching(xi, phi_a, phi_a_dot)
             } else {
-                kinetics::reverse_start_indicator(xi, phi_a, phi_a_dot)
+                kinetics::reverse_start_switching(xi, phi_a, phi_a_dot)
             },
             if branch == Branch::Forward {
-                kinetics::forward_indicator(xi, phi_m, phi_m_dot)
+                kinetics::forward_switching(xi, phi_m, phi_m_dot)
             } else {
-                kinetics::forward_start_indicator(xi, phi_m, phi_m_dot)
+                kinetics::forward_start_switching(xi, phi_m, phi_m_dot)
             },
         ]
     }

@@ -6,6 +6,15 @@
 //! current signs at fmi2EnterEventMode; fmi2NewDiscreteStates then makes
 //! the branch switch exactly as the Co-Simulation solver does at an event.
 //!
+//! The reported indicators carry a hysteresis (FMI 2.0.5 section 3.1: "a
+//! hysteresis should be added for the event indicators"): while a relation
+//! is frozen false an indicator reports z − ε, while true z + ε, with ε per
+//! component ([`HYSTERESIS`]). So when a reported indicator crosses zero the
+//! raw relation has really flipped: an integrator that lands exactly on a
+//! switching value (a reported 0.0) is past it, never before it, and the
+//! crossing is not lost. The events themselves are decided on the raw
+//! values, as the Co-Simulation solver decides them.
+//!
 //! The validity limits of the state (yield, temperature, slack wire) are
 //! indicators too (after the two kinetic ones), so the importer stops at a
 //! limit as exactly as at a branch switch. Their crossings never touch the
@@ -39,12 +48,53 @@ use crate::fmi2::variables::NUMBER_OF_EVENT_INDICATORS;
 use crate::physics::actuator::exchange::{
     INDICATORS, KINETIC_INDICATORS, LIMIT_INDICATORS, NOMINALS, STATES,
 };
+use crate::physics::kinetics::Switching;
 use crate::physics::limits::{self, LimitSet};
 use crate::physics::{Actuator, Branch, Inputs};
 
 // numberOfEventIndicators in modelDescription.xml (from variables.toml) is
 // the physics' count.
 const _: () = assert!(INDICATORS == NUMBER_OF_EVENT_INDICATORS);
+
+/// The hysteresis ε of the reported event indicators, each on its own
+/// scale: the kinetic indicators are min(band, direction) of a phase angle
+/// (rad) and its rate (rad/s), so each part is offset by its own ε (a
+/// minimum of offset parts crosses zero only where every raw part has);
+/// then the margins yield − σ (Pa), T_max − T (K) and σ (Pa). About 1e-9
+/// of each part's scale (1e-9 rad is 1.7e-9 K of Table 1's austenite
+/// band), far above rounding, far below anything the physics resolves.
+pub struct Hysteresis {
+    /// rad, rad/s.
+    pub kinetic: (f64, f64),
+    /// Pa, K, Pa.
+    pub limits: [f64; LIMIT_INDICATORS.len()],
+}
+
+/// The FMU's hysteresis (see [`Hysteresis`]).
+pub const HYSTERESIS: Hysteresis = Hysteresis {
+    kinetic: (1e-9, 1e-9),
+    limits: [0.1, 1e-9, 0.1],
+};
+
+/// The reported indicators for the frozen `relations`: raw z ± ε per part
+/// (+ while the relation is true, − while false).
+fn with_hysteresis(
+    switching: &[Switching; KINETIC_INDICATORS],
+    raw: &[f64; INDICATORS],
+    relations: &[bool; INDICATORS],
+) -> [f64; INDICATORS] {
+    let side = |i: usize| if relations[i] { 1.0 } else { -1.0 };
+    let mut z = *raw;
+    for (i, s) in switching.iter().enumerate() {
+        let (band, direction) = HYSTERESIS.kinetic;
+        z[i] = s.offset(side(i) * band, side(i) * direction);
+    }
+    for (k, eps) in HYSTERESIS.limits.iter().enumerate() {
+        let i = KINETIC_INDICATORS + k;
+        z[i] = raw[i] + side(i) * eps;
+    }
+    z
+}
 
 /// The result of fmi2NewDiscreteStates.
 #[derive(Clone, Debug, PartialEq)]
@@ -148,9 +198,25 @@ impl Simulation {
         a.derivatives().map_err(|e| Failure::discard(e.to_string()))
     }
 
-    /// fmi2GetEventIndicators (also in Initialization Mode).
+    /// fmi2GetEventIndicators (also in Initialization Mode, where no
+    /// relation is frozen yet: the raw values): with the hysteresis of the
+    /// relations frozen at the last event.
     pub fn indicators(&self, ni: usize) -> Outcome<[f64; INDICATORS]> {
         count(ni, INDICATORS, "ni", "event indicators")?;
+        let raw = self.raw_indicators()?;
+        let frozen = match (&self.exchange, self.mode) {
+            (Some(ex), mode) if mode != Mode::InitializationMode => ex.relations,
+            _ => return Ok(raw),
+        };
+        let a = self.view()?;
+        let switching = a
+            .kinetic_switching()
+            .map_err(|e| Failure::discard(e.to_string()))?;
+        Ok(with_hysteresis(&switching, &raw, &frozen))
+    }
+
+    /// The indicators without hysteresis: what the events are decided on.
+    fn raw_indicators(&self) -> Outcome<[f64; INDICATORS]> {
         let a = self.view()?;
         a.event_indicators()
             .map_err(|e| Failure::discard(e.to_string()))
@@ -158,22 +224,30 @@ impl Simulation {
 
     /// The relations z > 0 now, kept as those of the current event.
     pub fn freeze_relations(&mut self) -> Outcome {
-        let z = self.indicators(INDICATORS)?;
+        let z = self.raw_indicators()?;
         let ex = self.exchange_mut();
         ex.relations = z.map(|v| v > 0.0);
         ex.pending = None;
         Ok(())
     }
 
+    /// The first kinetic indicator whose raw relation differs from the
+    /// frozen one, if any.
+    fn kinetic_change(&self) -> Outcome<Option<usize>> {
+        let z = self.raw_indicators()?;
+        let ex = self.exchange.as_ref().expect("a Model Exchange instance");
+        Ok((0..KINETIC_INDICATORS).find(|&i| (z[i] > 0.0) != ex.relations[i]))
+    }
+
     /// fmi2EnterEventMode: finds the kinetic indicator whose relation
-    /// changed since the last event (by the standard's rule: z > 0 became
-    /// z <= 0 or back; an importer stopping at z = 0 coming from below has
-    /// not crossed yet). A limit indicator that changed at the same instant
-    /// does not hide it: limits are checked at every event anyway.
+    /// changed since the last event (by the standard's rule on the raw
+    /// value: z > 0 became z <= 0 or back; the reported value, with its
+    /// hysteresis, has crossed zero only once the raw one is past it). A
+    /// limit indicator that changed at the same instant does not hide it:
+    /// limits are checked at every event anyway.
     pub fn enter_event_mode(&mut self) -> Outcome {
-        let z = self.indicators(INDICATORS).map_err(no_discard)?;
+        let changed = self.kinetic_change().map_err(no_discard)?;
         let ex = self.exchange_mut();
-        let changed = (0..KINETIC_INDICATORS).find(|&i| (z[i] > 0.0) != ex.relations[i]);
         ex.pending = ex.pending.or(changed);
         self.mode = Mode::EventMode;
         Ok(())
@@ -281,7 +355,7 @@ impl Simulation {
         let a = self.actuator.as_ref().expect("the model exists");
         let (y, energy) = a.outputs_and_energy();
         self.check_finite(&y, &energy, self.time)?;
-        let z = self.indicators(INDICATORS)?;
+        let z = self.raw_indicators()?;
         let at_zero = LIMIT_INDICATORS
             .iter()
             .zip(&z[KINETIC_INDICATORS..])
@@ -294,17 +368,20 @@ impl Simulation {
 
     /// fmi2CompletedIntegratorStep: the guard on the accepted state, with
     /// nothing reported here (the indicators locate the limits, the event
-    /// reports them). A state limit passed without an event (an importer
-    /// that ignores the indicators) asks for one, as does a load step set in
-    /// Continuous-Time Mode (taken up at that event). A limit the state is
-    /// back within is re-armed. Returns (enterEventMode,
-    /// terminateSimulation).
+    /// reports them). An event is asked for (the safety net for an importer
+    /// that misses a root, or does not look for them) when a state limit was
+    /// passed without one, when a kinetic relation at the step's end differs
+    /// from the frozen one (a transformation started, ended or reversed
+    /// within the step), and for a load step set in Continuous-Time Mode
+    /// (taken up at that event). A limit the state is back within is
+    /// re-armed. Returns (enterEventMode, terminateSimulation).
     pub fn completed_step(&mut self) -> Outcome<(bool, bool)> {
         let crossed = self.guard_state().map_err(no_discard)?.state_limits();
+        let kinetic = self.kinetic_change().map_err(no_discard)?.is_some();
         let ex = self.exchange_mut();
         ex.reported = LimitSet(ex.reported.0 & crossed.0);
         let missed = !crossed.newly(ex.reported).is_empty();
-        Ok((missed || self.load_pending(), self.terminated))
+        Ok((missed || kinetic || self.load_pending(), self.terminated))
     }
 
     /// After inputs changed in Event Mode (the branch re-selected from the

@@ -6,6 +6,7 @@
 //! [`Actuator::advance_to`], so both interfaces share one model.
 
 use super::{check_inputs, Actuator, ModelError, NoEquilibrium};
+use crate::physics::kinetics::Switching;
 use crate::physics::limits::{Indicators, Limit};
 use crate::physics::model::{slot, state, InputTrack, Inputs, STRESS_SCALE};
 use crate::solver::{OdeSystem, MAX_EVENTS};
@@ -29,8 +30,12 @@ pub const LIMIT_INDICATORS: [Limit; 3] = Limit::STATE;
 pub const INDICATORS: usize = KINETIC_INDICATORS + LIMIT_INDICATORS.len();
 
 /// Fixed nominal magnitudes of the states (K, Pa, J, J): an importer's
-/// absolute tolerance is nominal × rtol.
-pub const NOMINALS: [f64; STATES] = [300.0, 1e8, 1.0, 1.0];
+/// absolute tolerance is nominal × rtol. The energies at their natural
+/// scale (the paper's two pulses deliver 250 J, a building day ~10 kJ): with
+/// 1 J, CVode's absolute tolerance of 1e-8 J on `convective_energy`, whose
+/// rate carries T∞ directly, made an importer that holds the inputs
+/// between calls fail on a slowly varying ambient.
+pub const NOMINALS: [f64; STATES] = [300.0, 1e8, 1e3, 1e3];
 
 impl Actuator {
     /// The continuous state [T (K), σ (Pa), E_el (J), E_conv (J)].
@@ -122,6 +127,18 @@ impl Actuator {
             return Err(ModelError::NoEquilibrium { t });
         }
         Ok(z)
+    }
+
+    /// The kinetic indicators (the first [`KINETIC_INDICATORS`] of
+    /// [`Self::event_indicators`]) in their parts, for a hysteresis that
+    /// offsets each part on its own scale.
+    pub fn kinetic_switching(&self) -> Result<[Switching; KINETIC_INDICATORS], ModelError> {
+        let t = self.time;
+        let p = self
+            .model
+            .point(t, &self.state)
+            .map_err(|NoEquilibrium| ModelError::NoEquilibrium { t })?;
+        Ok(self.model.switching_parts(&p, &self.state))
     }
 
     /// The event handling of [`Actuator::advance_to`] at a zero crossing of
