@@ -6,32 +6,48 @@
 #   3. cycle 2 under the measured-resistance reading: what each candidate
 #      reading does to the five cycle-2 figures, one reading at a time.
 # Uses an already built CLI: SMA_ACTUATOR=path (default target/release/sma-actuator).
-# Outputs go to out/headlines/.
+# Every table runs under one form of the constitutive law: LAW=integrated (the
+# default, constitutive_law = 1) or LAW=paper_rate (eq (2) as printed,
+# constitutive_law = 2, the law of version 0.1's figures).
+# Outputs go to out/headlines/$LAW/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bin="${SMA_ACTUATOR:-${CARGO_TARGET_DIR:-target}/release/sma-actuator}"
-out=out/headlines
+law="${LAW:-integrated}"
+case "$law" in
+    integrated) code=1 ;;
+    paper_rate) code=2 ;;
+    *) echo "headlines.sh: LAW must be integrated or paper_rate, got '$law'" >&2; exit 1 ;;
+esac
+out="out/headlines/$law"
 mkdir -p "$out"
 [ -x "$bin" ] || { echo "headlines.sh: no CLI at $bin (cargo build --release, or set SMA_ACTUATOR)" >&2; exit 1; }
 
-echo "== 1. hierarchy: branch tables nearest the paper's N = 5 ratios =="
-"$bin" hierarchy --fit-paper --fit-csv "$out/hierarchy_fit.csv"
-"$bin" hierarchy --fit-paper --fit-angles-deg 30,35,40,45,50 --fit-show 3 \
-    --fit-csv "$out/hierarchy_fit_angles.csv"
+echo "constitutive law: $law (constitutive_law = $code)"
+echo
 
-echo "== 2. sensitivity: x0 held (default) and the preload K_x x0 held =="
+echo "== 1. hierarchy: branch tables nearest the paper's N = 5 ratios ($law) =="
+for preset in paper-measured-resistance table1; do
+    "$bin" hierarchy --constitutive-law "$law" --fit-paper --fit-preset "$preset" \
+        --fit-csv "$out/hierarchy_fit_$preset.csv"
+done
+"$bin" hierarchy --constitutive-law "$law" --fit-paper --fit-angles-deg 30,35,40,45,50 \
+    --fit-show 3 --fit-csv "$out/hierarchy_fit_angles.csv"
+
+echo "== 2. sensitivity: x0 held (default) and the preload K_x x0 held ($law) =="
 for mode in x0 preload; do
     flag=()
     [ "$mode" = preload ] && flag=(--hold-preload)
-    "$bin" sweep "${flag[@]}" --out-dir "$out/sweep-$mode" | grep -E '^(outcomes|K_x |factor)'
+    "$bin" sweep --constitutive-law "$law" "${flag[@]}" --out-dir "$out/sweep-$mode" \
+        | grep -E '^(constitutive law:|outcomes:|factor |V_in |l0 |alpha |K_x |n |h_T )'
 done
 
-echo "one factor at Table 1: cycle-2 peak force [N] at K_x = 400 / 584 / 800 N/m"
+echo "one factor at Table 1 ($law): cycle-2 peak force [N] at K_x = 400 / 584 / 800 N/m"
 for mode in x0 preload; do
     line="  $mode held:"
     for k in 400 584 800; do
-        p=(--param spring_stiffness=$k)
+        p=(--param constitutive_law=$code --param spring_stiffness=$k)
         [ "$mode" = preload ] && p+=(--param "spring_predisplacement=$(awk -v k=$k 'BEGIN { printf "%.12g", 584 * 0.085 / k }')")
         f="$("$bin" simulate "${p[@]}" --csv "$out/kx.csv" --plot "$out/kx.png" | grep -F '| peak force [N] | 2 |' | cut -d'|' -f4 | tr -d ' ')"
         line="$line $f"
@@ -40,13 +56,13 @@ for mode in x0 preload; do
 done
 
 echo
-echo "== 3. cycle 2 under paper-measured-resistance, one reading at a time =="
+echo "== 3. cycle 2 under paper-measured-resistance, one reading at a time ($law) =="
 # One row: the reading's name, then simulate's options.
 row() {
     local name="$1"
     shift
     local txt csv
-    txt="$("$bin" simulate --preset paper-measured-resistance "$@" \
+    txt="$("$bin" simulate --preset paper-measured-resistance --param constitutive_law=$code "$@" \
         --csv "$out/cycle2.csv" --plot "$out/cycle2.png")"
     cell() { grep -F "| $1 | 2 |" <<<"$txt" | cut -d'|' -f4 | tr -d ' '; }
     # The force at the end of the second pulse (t = 35 s), where Fig. 4b/5 peak.

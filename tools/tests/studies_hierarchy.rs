@@ -1,12 +1,17 @@
-//! The N-level hierarchy study: N = 1 is the single-level model, and under
-//! the study's constraints force grows and stroke shrinks with N.
+//! The N-level hierarchy study: N = 1 is the single-level model, under
+//! the study's constraints force grows and stroke shrinks with N (under
+//! either form of the constitutive law), and `--constitutive-law` reaches
+//! every level.
 
+use sma_actuator::physics::params::ConstitutiveLaw;
 use sma_actuator::physics::Parameters;
 use sma_actuator::protocol::Protocol;
 use sma_actuator_tools::studies::hierarchy::run_study;
 use sma_actuator_tools::studies::hierarchy_command::check_constraints;
 use sma_actuator_tools::studies::hierarchy_fit_command::FitArgs;
-use sma_actuator_tools::studies::{evaluate, run_hierarchy_command, HierarchyArgs, HierarchyStudy};
+use sma_actuator_tools::studies::{
+    evaluate, run_hierarchy_command, HierarchyArgs, HierarchyStudy, LawOption,
+};
 
 const RTOL: f64 = 1e-8;
 
@@ -38,7 +43,14 @@ fn n1_of_the_study_is_the_single_level_model() {
 
 #[test]
 fn force_grows_and_stroke_shrinks_with_the_level() {
-    let rows = run_study(&HierarchyStudy::default(), &protocol(), 5, RTOL);
+    for law in [ConstitutiveLaw::Integrated, ConstitutiveLaw::PaperRate] {
+        let mut study = HierarchyStudy::default();
+        study.base.constitutive_law = law.code();
+        grows_and_shrinks(&run_study(&study, &protocol(), 5, RTOL));
+    }
+}
+
+fn grows_and_shrinks(rows: &[sma_actuator_tools::studies::HierarchyRow]) {
     for pair in rows.windows(2) {
         let (lo, hi) = (&pair[0].evaluation, &pair[1].evaluation);
         assert!(hi.status.is_ok(), "N = {}: {}", pair[1].levels, hi.status);
@@ -97,6 +109,7 @@ fn upper_levels_are_settable_per_level() {
         voltage: 7.0,
         output_step: 0.05,
         relative_tolerance: RTOL,
+        constitutive_law: LawOption::Integrated,
         csv: "unused.csv".into(),
         plot: "unused.png".into(),
         fit: FitArgs::default(),
@@ -125,6 +138,7 @@ fn the_command_writes_the_table_and_the_plot() {
         voltage: 7.0,
         output_step: 0.1,
         relative_tolerance: 1e-6,
+        constitutive_law: LawOption::Integrated,
         csv: dir.join("h.csv"),
         plot: dir.join("h.png"),
         fit: FitArgs::default(),
@@ -137,4 +151,38 @@ fn the_command_writes_the_table_and_the_plot() {
         .unwrap()
         .starts_with(b"\x89PNG"));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_chosen_law_reaches_every_level() {
+    let args = |law| HierarchyArgs {
+        max_levels: 5,
+        total_wire_length: 1.0,
+        level1_branches: 12,
+        level1_angle_deg: 40.0,
+        upper_branches: vec![2],
+        upper_angle_deg: vec![40.0],
+        voltage: 7.0,
+        output_step: 0.1,
+        relative_tolerance: 1e-6,
+        constitutive_law: law,
+        csv: "unused.csv".into(),
+        plot: "unused.png".into(),
+        fit: FitArgs::default(),
+    };
+    let p = protocol();
+    let paper = run_study(&args(LawOption::PaperRate).study().unwrap(), &p, 2, 1e-6);
+    let integrated = run_study(&args(LawOption::Integrated).study().unwrap(), &p, 2, 1e-6);
+    for (a, b) in paper.iter().zip(&integrated) {
+        assert_eq!(a.params.law(), ConstitutiveLaw::PaperRate);
+        assert_eq!(b.params.law(), ConstitutiveLaw::Integrated);
+        // Otherwise the same actuator, and the law is what the run used.
+        let same = Parameters {
+            constitutive_law: a.params.constitutive_law,
+            ..b.params
+        };
+        assert_eq!(same, a.params);
+        assert_eq!(a.evaluation, evaluate(&a.params, &p, 1e-6));
+        assert_ne!(a.evaluation.peaks.force, b.evaluation.peaks.force);
+    }
 }

@@ -1,13 +1,19 @@
 //! `hierarchy --fit-paper`: the search over branch tables is deterministic,
-//! stays within its bounds, and its ranking follows the stated distance.
+//! stays within its bounds, and its ranking follows the stated distance;
+//! both parameter sets run under the chosen constitutive law; and the
+//! README's headline (Π n_k = 48 at 40° under the measured resistance gives
+//! both of the paper's ratios within their printed precision) holds under
+//! either law, with each law's figures pinned.
 
+use sma_actuator::physics::params::ConstitutiveLaw;
+use sma_actuator::physics::Parameters;
 use sma_actuator::protocol::Protocol;
 use sma_actuator_tools::studies::hierarchy_fit::{
     candidate, candidates, distance, fit, force_ratio_uncertainty, stroke_ratio_uncertainty,
     tables, FitSpace, PAPER_FORCE_RATIO, PAPER_STROKE_RATIO,
 };
-use sma_actuator_tools::studies::hierarchy_fit_command::FitArgs;
-use sma_actuator_tools::studies::{evaluate, HierarchyStudy};
+use sma_actuator_tools::studies::hierarchy_fit_command::{fit_sets, FitArgs};
+use sma_actuator_tools::studies::{evaluate, HierarchyStudy, LawOption};
 
 const RTOL: f64 = 1e-6;
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -157,6 +163,7 @@ fn the_fit_command_writes_every_ranked_table() {
         voltage: 7.0,
         output_step: 0.1,
         relative_tolerance: RTOL,
+        constitutive_law: LawOption::PaperRate,
         csv: dir.join("unused.csv"),
         plot: dir.join("unused.png"),
         fit: FitArgs {
@@ -176,9 +183,131 @@ fn the_fit_command_writes_every_ranked_table() {
         .collect();
     assert_eq!(rows.len(), tables(2, 3).len());
     assert!(rows.windows(2).all(|w| w[0][11] <= w[1][11]), "by distance");
+    // The rows are those of the fit under the chosen law (eq (2) as printed).
+    let study = args.study().unwrap();
+    assert_eq!(study.base.law(), ConstitutiveLaw::PaperRate);
+    let (study, _) = fit_sets(&study, "paper-measured-resistance").unwrap();
+    let space = FitSpace {
+        branches: (2, 3),
+        ..FitSpace::default()
+    };
+    let protocol = Protocol {
+        output_step: 0.1,
+        ..Protocol::default()
+    };
+    let (_, ranked) = fit(&study, &space, &protocol, RTOL);
+    for (row, c) in rows.iter().zip(&ranked) {
+        assert_eq!(row[7], c.n5.peaks.force);
+        assert_eq!(row[11], c.distance);
+    }
+    // ... and not those of the default law.
+    let mut integrated = study.clone();
+    integrated.base.constitutive_law = ConstitutiveLaw::Integrated.code();
+    let (_, other) = fit(&integrated, &space, &protocol, RTOL);
+    assert_ne!(rows[0][7], other[0].n5.peaks.force);
     assert!(
         !dir.join("unused.csv").exists(),
         "the fit runs instead of the table"
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn both_sets_of_the_fit_run_under_the_chosen_law() {
+    for law in [ConstitutiveLaw::Integrated, ConstitutiveLaw::PaperRate] {
+        let mut study = HierarchyStudy::default();
+        study.base.constitutive_law = law.code();
+        for (ranked_under, beside) in [
+            ("table1", "paper-measured-resistance"),
+            ("paper-measured-resistance", "table1"),
+        ] {
+            let (ranked, (other, other_study)) = fit_sets(&study, ranked_under).unwrap();
+            assert_eq!(other, beside);
+            for (name, s) in [(ranked_under, &ranked), (beside, &other_study)] {
+                let mut expected = Parameters::preset(name).unwrap();
+                expected.constitutive_law = law.code();
+                assert_eq!(s.base, expected, "{name} under {law:?}");
+                assert_eq!((s.level1, s.upper), (study.level1, study.upper));
+                assert_eq!(s.parameters(5).law(), law);
+            }
+        }
+    }
+    assert!(fit_sets(&HierarchyStudy::default(), "nonesuch")
+        .unwrap_err()
+        .contains("--fit-preset"));
+}
+
+/// One law's headline figures at the CLI's defaults (rtol 1e-8, a 0.01 s
+/// grid), as `scripts/headlines.sh` prints them.
+struct Headline {
+    law: ConstitutiveLaw,
+    /// N = 1 peak force [N] and stroke [µm] under the measured resistance and Table 1.
+    n1_measured: (f64, f64),
+    n1_table1: (f64, f64),
+    /// The nearest 40° table under the measured resistance (Π n_k = 48):
+    /// N = 5 force [N], stroke [µm], both ratios, distance.
+    best_measured: (f64, f64, f64, f64, f64),
+    /// The nearest 40° table under Table 1 (5,2,2,2) and its distance.
+    best_table1_distance: f64,
+}
+
+const HEADLINES: [Headline; 2] = [
+    // Eq (2) as printed: the figures of version 0.1 (README, paper_rate).
+    Headline {
+        law: ConstitutiveLaw::PaperRate,
+        n1_measured: (133.1, 242.7),
+        n1_table1: (214.2, 360.6),
+        best_measured: (2286.9, 1.952, 17.19, 0.00804, 0.48),
+        best_table1_distance: 22.59,
+    },
+    // The default, integrated law.
+    Headline {
+        law: ConstitutiveLaw::Integrated,
+        n1_measured: (133.3, 244.1),
+        n1_table1: (216.8, 367.3),
+        best_measured: (2291.5, 1.962, 17.19, 0.00804, 0.48),
+        best_table1_distance: 22.43,
+    },
+];
+
+#[test]
+fn the_papers_ratios_need_the_measured_resistance_under_either_law() {
+    // Each figure to half a unit of its printed last digit.
+    let near = |value: f64, printed: f64, unit: f64| (value - printed).abs() <= 0.5 * unit;
+    let cli = Protocol::default();
+    for h in &HEADLINES {
+        let mut study = HierarchyStudy::default();
+        study.base.constitutive_law = h.law.code();
+        let run = |preset: &str| {
+            let (ranked, _) = fit_sets(&study, preset).unwrap();
+            fit(&ranked, &FitSpace::default(), &cli, 1e-8)
+        };
+        let (n1, ranked) = run("paper-measured-resistance");
+        let law = h.law;
+        assert!(
+            near(n1.peaks.force, h.n1_measured.0, 0.1),
+            "{law:?}: {n1:?}"
+        );
+        assert!(near(n1.peaks.stroke * 1e6, h.n1_measured.1, 0.1), "{law:?}");
+        let best = &ranked[0];
+        let product: u32 = best.upper.iter().map(|u| u.0).product();
+        assert_eq!(product, 48, "{law:?}: {:?}", best.upper);
+        let (f5, x5, rf, rx, d) = h.best_measured;
+        assert!(near(best.n5.peaks.force, f5, 0.1), "{law:?}: {best:?}");
+        assert!(near(best.n5.peaks.stroke * 1e6, x5, 0.001), "{law:?}");
+        assert!(near(best.force_ratio, rf, 0.01), "{law:?}");
+        assert!(near(best.stroke_ratio, rx, 0.00001), "{law:?}");
+        assert!(near(best.distance, d, 0.01), "{law:?}");
+        // Both ratios within their printed precision, whatever the law.
+        assert!(best.distance < 1.0, "{law:?}: {}", best.distance);
+
+        let (n1, ranked) = run("table1");
+        assert!(near(n1.peaks.force, h.n1_table1.0, 0.1), "{law:?}: {n1:?}");
+        assert!(near(n1.peaks.stroke * 1e6, h.n1_table1.1, 0.1), "{law:?}");
+        let best = &ranked[0];
+        assert_eq!(best.upper.map(|u| u.0), [5, 2, 2, 2], "{law:?}");
+        assert!(near(best.distance, h.best_table1_distance, 0.01), "{law:?}");
+        // Under Table 1 no 40° table comes near, whatever the law.
+        assert!(best.distance > 20.0, "{law:?}: {}", best.distance);
+    }
 }

@@ -1,10 +1,16 @@
 //! The sensitivity sweep: reproducible for a seed whatever the thread
-//! count, failures counted and not dropped, and V_in's correlation positive.
+//! count, failures counted and not dropped, V_in's correlation positive,
+//! and `--constitutive-law` reaching every sample.
 
+use sma_actuator::physics::params::ConstitutiveLaw;
 use sma_actuator::physics::Parameters;
 use sma_actuator::protocol::Protocol;
-use sma_actuator_tools::studies::sweep::{correlations, run_sweep, SweepConfig, FACTORS};
-use sma_actuator_tools::studies::{evaluate, run_sweep_command, Status, SweepArgs, OVERHEAT_LIMIT};
+use sma_actuator_tools::studies::sweep::{correlations, run_sweep, setup, SweepConfig, FACTORS};
+use sma_actuator_tools::studies::{
+    evaluate, run_sweep_command, LawOption, Status, SweepArgs, OVERHEAT_LIMIT,
+};
+
+const LAWS: [ConstitutiveLaw; 2] = [ConstitutiveLaw::Integrated, ConstitutiveLaw::PaperRate];
 
 fn small(samples: usize, seed: u64) -> SweepConfig {
     SweepConfig {
@@ -78,6 +84,7 @@ fn the_command_writes_every_sample_and_the_figures() {
         output_step: 0.1,
         threads: 2,
         hold_preload: false,
+        constitutive_law: LawOption::Integrated,
         out_dir: dir.clone(),
     };
     run_sweep_command(&args).unwrap();
@@ -112,20 +119,67 @@ fn the_command_writes_every_sample_and_the_figures() {
 
 #[test]
 fn a_run_beyond_yield_is_its_own_status() {
-    // The paper's run peaks at 145 MPa and 98.6 degC: a 100 MPa yield
+    // The paper's run peaks at 146.6 MPa and 98.7 degC (integrated law;
+    // 145.1 MPa and 98.6 degC under eq (2) as printed): a 100 MPa yield
     // strength is crossed, the temperature limit is not.
-    let mut p = Parameters::table1();
-    p.yield_stress = 100e6;
-    let protocol = Protocol {
+    for law in LAWS {
+        let mut t1 = Parameters::table1();
+        t1.constitutive_law = law.code();
+        let p = Parameters {
+            yield_stress: 100e6,
+            ..t1
+        };
+        let protocol = Protocol {
+            output_step: 0.1,
+            ..Protocol::default()
+        };
+        let e = evaluate(&p, &protocol, 1e-6);
+        assert_eq!(e.status, Status::BeyondYield, "{law:?}");
+        assert_eq!((e.status.code(), e.status.kind()), (3, "beyond yield"));
+        assert!(e.peaks.stress > 100e6 && e.peaks.temperature < OVERHEAT_LIMIT);
+        assert_eq!(evaluate(&t1, &protocol, 1e-6).status, Status::Ok, "{law:?}");
+    }
+}
+
+#[test]
+fn the_chosen_law_reaches_every_sample() {
+    let args = |law| SweepArgs {
+        samples: 16,
+        seed: 11,
+        design: sma_actuator_tools::studies::sampling::Design::Lhs,
+        relative_tolerance: 1e-6,
         output_step: 0.1,
-        ..Protocol::default()
+        threads: 0,
+        hold_preload: false,
+        constitutive_law: law,
+        out_dir: "unused".into(),
     };
-    let e = evaluate(&p, &protocol, 1e-6);
-    assert_eq!(e.status, Status::BeyondYield);
-    assert_eq!((e.status.code(), e.status.kind()), (3, "beyond yield"));
-    assert!(e.peaks.stress > 100e6 && e.peaks.temperature < OVERHEAT_LIMIT);
     assert_eq!(
-        evaluate(&Parameters::table1(), &protocol, 1e-6).status,
-        Status::Ok
+        args(LawOption::Integrated).config().unwrap(),
+        SweepConfig {
+            samples: 16,
+            seed: 11,
+            ..SweepConfig::default()
+        },
+        "integrated is the default"
     );
+    let paper = args(LawOption::PaperRate).config().unwrap();
+    assert_eq!(paper.law, ConstitutiveLaw::PaperRate);
+    let integrated = args(LawOption::Integrated).config().unwrap();
+    let (a, b) = (run_sweep(&paper, || {}), run_sweep(&integrated, || {}));
+    let mut differ = 0;
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.values, y.values, "the same samples");
+        // Each sample is Table 1 with the factors replaced, under the law.
+        let (mut p, protocol) = setup(&x.values, paper.output_step);
+        p.constitutive_law = 2;
+        assert_eq!(paper.sample(&x.values), (p, protocol));
+        assert_eq!(x.evaluation, evaluate(&p, &protocol, paper.rtol));
+        if x.evaluation.peaks.force != y.evaluation.peaks.force {
+            differ += 1;
+        }
+    }
+    // The laws coincide where the wire never transforms (ξ̇ = 0 throughout:
+    // the term eq (2) drops is (E_M − E_A) ξ̇ ε_e); here 7 of 16 transform.
+    assert!(differ > 0, "the law changed none of the 16 samples");
 }

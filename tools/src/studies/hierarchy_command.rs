@@ -5,10 +5,11 @@
 use super::files::{number, write_csv};
 use super::hierarchy::{run_study, HierarchyRow, HierarchyStudy, PAPER_N1, PAPER_N5};
 use super::hierarchy_fit_command::{run_fit_command, FitArgs};
+use super::law::{describe, LawOption};
 use super::plots::{levels_plot, LevelCurve};
 use crate::options;
 use plotters::chart::SeriesLabelPosition;
-use sma_actuator::physics::params::MAX_LEVELS;
+use sma_actuator::physics::params::{ConstitutiveLaw, MAX_LEVELS};
 use sma_actuator::physics::KELVIN_OFFSET;
 use sma_actuator::protocol::Protocol;
 use std::path::PathBuf;
@@ -81,6 +82,10 @@ pub struct HierarchyArgs {
         allow_negative_numbers = true
     )]
     pub relative_tolerance: f64,
+    /// The form of the constitutive law every actuator runs (with
+    /// `--fit-paper`: under both parameter sets).
+    #[arg(long, value_enum, default_value_t = LawOption::Integrated, value_name = "LAW")]
+    pub constitutive_law: LawOption,
     /// Where to write the table.
     #[arg(long, default_value = "out/hierarchy.csv", value_name = "PATH")]
     pub csv: PathBuf,
@@ -109,6 +114,7 @@ impl HierarchyArgs {
             level1: (self.level1_branches, self.level1_angle_deg * DEG),
             ..HierarchyStudy::default()
         };
+        study.base.constitutive_law = ConstitutiveLaw::from(self.constitutive_law).code();
         for (k, slot) in study.upper.iter_mut().enumerate() {
             *slot = (branches[k], angles[k] * DEG);
         }
@@ -218,7 +224,8 @@ fn print_table(rows: &[HierarchyRow], protocol: &Protocol) {
     let first = &rows[0].params;
     println!(
         "hierarchy study: {} m of wire in series at every N, {} V ({} s on / {} s off, {} cycles), \
-         pre-stress {:.2} MPa in every wire; peaks are maxima over all cycles on a {} s grid",
+         pre-stress {:.2} MPa in every wire; peaks are maxima over all cycles on a {} s grid; \
+         constitutive law {}",
         first.total_wire_length(),
         protocol.voltage,
         protocol.on_time,
@@ -226,6 +233,7 @@ fn print_table(rows: &[HierarchyRow], protocol: &Protocol) {
         protocol.cycles,
         first.initial_stress() / 1e6,
         protocol.output_step,
+        describe(first.law()),
     );
     println!();
     println!(
@@ -339,8 +347,9 @@ fn write_plot(args: &HierarchyArgs, rows: &[HierarchyRow]) -> Result<(), String>
         },
     ];
     let title = format!(
-        "N-level hierarchical actuator: {} m of wire, same current and pre-stress",
-        args.total_wire_length
+        "N-level hierarchical actuator: {} m of wire, same current and pre-stress, {} law",
+        args.total_wire_length,
+        rows[0].params.law().name()
     );
     levels_plot(&args.plot, &title, &curves)
 }

@@ -1,6 +1,7 @@
 //! `sma-actuator hierarchy --fit-paper`: the branch tables nearest the
 //! paper's N = 5 ratios (see [`super::hierarchy_fit`]), ranked under one
-//! parameter set and shown under both (Table 1 and the measured resistance).
+//! parameter set and shown under both (Table 1 and the measured resistance),
+//! both under the study's constitutive law.
 
 use super::evaluate::evaluate;
 use super::evaluate::Evaluation;
@@ -11,7 +12,8 @@ use super::hierarchy_fit::{
     candidate, fit, force_ratio_uncertainty, stroke_ratio_uncertainty, Candidate, FitSpace,
     PAPER_FORCE_RATIO, PAPER_STROKE_RATIO,
 };
-use sma_actuator::physics::params::PRESETS;
+use super::law::describe;
+use sma_actuator::physics::params::{ConstitutiveLaw, PRESETS};
 use sma_actuator::physics::Parameters;
 use sma_actuator::protocol::Protocol;
 use std::path::PathBuf;
@@ -92,16 +94,20 @@ impl FitArgs {
     }
 }
 
-fn preset(name: &str) -> Result<Parameters, String> {
-    Parameters::preset(name).ok_or_else(|| {
+/// The named preset under `law`.
+fn preset(name: &str, law: ConstitutiveLaw) -> Result<Parameters, String> {
+    let mut p = Parameters::preset(name).ok_or_else(|| {
         format!(
             "--fit-preset: unknown preset `{name}`; known presets: {}",
             PRESETS.join(", ")
         )
-    })
+    })?;
+    p.constitutive_law = law.code();
+    Ok(p)
 }
 
-/// The same study on the other parameter set (materials, resistance).
+/// The same study on the other parameter set (materials, resistance),
+/// under the same law.
 fn other_set(
     study: &HierarchyStudy,
     ranked_under: &str,
@@ -114,13 +120,30 @@ fn other_set(
     Ok((
         name,
         HierarchyStudy {
-            base: preset(name)?,
+            base: preset(name, study.base.law())?,
             ..study.clone()
         },
     ))
 }
 
+/// The two studies of a fit: `study` on the preset `ranked_under`, and on
+/// the other preset (with its name), shown beside. Both keep `study`'s
+/// geometry and its law (`study.base.constitutive_law`); only the preset's
+/// material and resistance data replace its base.
+pub fn fit_sets(
+    study: &HierarchyStudy,
+    ranked_under: &str,
+) -> Result<(HierarchyStudy, (&'static str, HierarchyStudy)), String> {
+    let ranked = HierarchyStudy {
+        base: preset(ranked_under, study.base.law())?,
+        ..study.clone()
+    };
+    let other = other_set(&ranked, ranked_under)?;
+    Ok((ranked, other))
+}
+
 /// Runs the fit, prints the best tables under both sets, writes the CSV.
+/// Both sets run under `study`'s law (`study.base.constitutive_law`).
 pub fn run_fit_command(
     study: &HierarchyStudy,
     fit_args: &FitArgs,
@@ -128,10 +151,7 @@ pub fn run_fit_command(
     rtol: f64,
 ) -> Result<(), String> {
     let space = fit_args.space()?;
-    let study = HierarchyStudy {
-        base: preset(&fit_args.fit_preset)?,
-        ..study.clone()
-    };
+    let (study, (other, other_study)) = fit_sets(study, &fit_args.fit_preset)?;
     let (n1, ranked) = fit(&study, &space, protocol, rtol);
     if !n1.status.is_ok() {
         return Err(format!("the N = 1 actuator did not run: {}", n1.status));
@@ -140,10 +160,10 @@ pub fn run_fit_command(
         &space,
         study.total_wire_length,
         &fit_args.fit_preset,
+        study.base.law(),
         &n1,
         ranked.len(),
     );
-    let (other, other_study) = other_set(&study, &fit_args.fit_preset)?;
     let other_n1 = evaluate(&other_study.parameters(1), protocol, rtol);
     println!(
         "shown beside: {other} (N = 1: {:.1} N, {:.1} um)",
@@ -173,7 +193,14 @@ pub fn run_fit_command(
     Ok(())
 }
 
-fn print_header(space: &FitSpace, wire: f64, preset: &str, n1: &Evaluation, count: usize) {
+fn print_header(
+    space: &FitSpace,
+    wire: f64,
+    preset: &str,
+    law: ConstitutiveLaw,
+    n1: &Evaluation,
+    count: usize,
+) {
     println!(
         "hierarchy fit: upper n_k in {}..={} (non-increasing; only their product and the angles matter), \
          upper angles {:?} deg, wires >= {} mm, {wire} m of wire, same current and pre-stress",
@@ -193,6 +220,7 @@ fn print_header(space: &FitSpace, wire: f64, preset: &str, n1: &Evaluation, coun
         n1.peaks.force,
         n1.peaks.stroke * 1e6,
     );
+    println!("constitutive law (both sets): {}", describe(law));
     println!();
 }
 

@@ -7,6 +7,7 @@ use super::correlation::spearman;
 use super::evaluate::{evaluate, Evaluation};
 use super::sampling::{unit_points, Design};
 use rayon::prelude::*;
+use sma_actuator::physics::params::ConstitutiveLaw;
 use sma_actuator::physics::Parameters;
 use sma_actuator::protocol::Protocol;
 use std::f64::consts::PI;
@@ -124,6 +125,8 @@ pub struct SweepConfig {
     /// Hold the spring preload K_x x0 at Table 1's (584 N/m × 85 mm) instead
     /// of x0, so that a stiffer spring does not also raise the pre-stress.
     pub hold_preload: bool,
+    /// The form of the constitutive law every sample runs.
+    pub law: ConstitutiveLaw,
 }
 
 impl Default for SweepConfig {
@@ -142,7 +145,21 @@ impl Default for SweepConfig {
             rtol: 1e-6,
             output_step: 0.1,
             hold_preload: false,
+            law: ConstitutiveLaw::Integrated,
         }
+    }
+}
+
+impl SweepConfig {
+    /// The parameter set and protocol one sample runs: [`setup`] under this
+    /// sweep's law, with the preload held if it says so.
+    pub fn sample(&self, values: &[f64; FACTOR_COUNT]) -> (Parameters, Protocol) {
+        let (mut params, protocol) = setup(values, self.output_step);
+        params.constitutive_law = self.law.code();
+        if self.hold_preload {
+            hold_preload(&mut params);
+        }
+        (params, protocol)
     }
 }
 
@@ -153,8 +170,9 @@ pub struct SweepSample {
     pub evaluation: Evaluation,
 }
 
-/// The parameter set and protocol of one sample: Table 1 and the paper's
-/// protocol with the six factors replaced.
+/// The parameter set and protocol of one sample: Table 1 (its law, the
+/// default integrated one) and the paper's protocol with the six factors
+/// replaced. [`SweepConfig::sample`] adds the sweep's law and preload.
 pub fn setup(values: &[f64; FACTOR_COUNT], output_step: f64) -> (Parameters, Protocol) {
     let mut params = Parameters::table1();
     let mut protocol = Protocol {
@@ -196,10 +214,7 @@ pub fn run_sweep(config: &SweepConfig, on_done: impl Fn() + Sync) -> Vec<SweepSa
     design_points(config)
         .into_par_iter()
         .map(|values| {
-            let (mut params, protocol) = setup(&values, config.output_step);
-            if config.hold_preload {
-                hold_preload(&mut params);
-            }
+            let (params, protocol) = config.sample(&values);
             let evaluation = evaluate(&params, &protocol, config.rtol);
             on_done();
             SweepSample { values, evaluation }

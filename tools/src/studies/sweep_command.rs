@@ -4,6 +4,7 @@
 //! and the four design maps as PNG.
 
 use super::files::{number, write_csv};
+use super::law::{describe, LawOption};
 use super::maps::{DesignMap, PAIRS};
 use super::plots::{heat_map, tornado, Bar};
 use super::sampling::Design;
@@ -72,6 +73,9 @@ pub struct SweepArgs {
     /// Hold the spring preload K_x x0 (49.64 N) instead of x0 (85 mm) as K_x varies.
     #[arg(long)]
     pub hold_preload: bool,
+    /// The form of the constitutive law every sample runs.
+    #[arg(long, value_enum, default_value_t = LawOption::Integrated, value_name = "LAW")]
+    pub constitutive_law: LawOption,
     /// Folder for sweep.csv, sweep_tornado.png and sweep_map_*.png.
     #[arg(long, default_value = "out", value_name = "DIR")]
     pub out_dir: PathBuf,
@@ -93,6 +97,7 @@ impl SweepArgs {
             rtol: self.relative_tolerance,
             output_step: self.output_step,
             hold_preload: self.hold_preload,
+            law: self.constitutive_law.into(),
         })
     }
 }
@@ -107,7 +112,7 @@ pub fn run_sweep_command(args: &SweepArgs) -> Result<(), String> {
     let all = correlations_over(&samples, Sample::finished);
     let valid = correlations_over(&samples, Sample::valid);
     print_correlations(&all, &valid);
-    write_outputs(&args.out_dir, &samples, &all)
+    write_outputs(&args.out_dir, &config, &samples, &all)
 }
 
 /// Runs the sweep on a pool of `threads` workers (0: rayon's default, one
@@ -154,6 +159,7 @@ fn print_header(config: &SweepConfig, samples: &[SweepSample], wall: f64) {
     } else {
         "x0 = 85 mm"
     };
+    println!("constitutive law: {}", describe(config.law));
     println!("ranges (all else Table 1, {x0}):");
     for f in &FACTORS {
         // Rounded to 1e-9: 60° comes back from radians as 59.99999999999999.
@@ -215,6 +221,7 @@ fn yes_no(b: bool) -> &'static str {
 
 fn write_outputs(
     dir: &Path,
+    config: &SweepConfig,
     samples: &[SweepSample],
     rho: &[Option<f64>; FACTOR_COUNT],
 ) -> Result<(), String> {
@@ -235,16 +242,19 @@ fn write_outputs(
         .collect();
     let path = dir.join("sweep_tornado.png");
     let title = format!(
-        "Peak force sensitivity ({} finished samples)",
-        samples.iter().filter(|s| Sample::finished(s)).count()
+        "Peak force sensitivity ({} finished samples, {} law)",
+        samples.iter().filter(|s| Sample::finished(s)).count(),
+        config.law.name()
     );
     tornado(&path, &title, &bars)?;
     println!("wrote {}", path.display());
     for (x, y, stem) in PAIRS {
         let path = dir.join(format!("sweep_map_{stem}.png"));
         let title = format!(
-            "Mean peak force over {} x {}",
-            FACTORS[x].symbol, FACTORS[y].symbol
+            "Mean peak force over {} x {} ({} law)",
+            FACTORS[x].symbol,
+            FACTORS[y].symbol,
+            config.law.name()
         );
         heat_map(&path, &title, &DesignMap::of(samples, x, y))?;
         println!("wrote {}", path.display());
