@@ -44,6 +44,19 @@ fn main() {
     let parameters =
         physics::parameter_table(&interface).unwrap_or_else(|e| panic!("{SOURCE}: {e}"));
     write(&out.join("parameters.rs"), &parameters);
+    keep_loaded_on_linux();
+}
+
+/// Links the Linux `.so` with `-z nodelete` (DF_1_NODELETE): dlclose never
+/// unloads it, so an importer that closes and reopens the library between
+/// instances finds its registries (live instances, FMU states) as it left
+/// them (src/fmi2/pin.rs says what the other platforms do). GNU ld, lld and
+/// zig's linker (cargo-zigbuild) take it; the MinGW and Mach-O linkers do not
+/// know `-z`, hence the target's OS, not the host's.
+fn keep_loaded_on_linux() {
+    if std::env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("linux") {
+        println!("cargo:rustc-cdylib-link-arg=-Wl,-z,nodelete");
+    }
 }
 
 /// `generationDateAndTime`, reproducible: SOURCE_DATE_EPOCH when set (the

@@ -11,7 +11,10 @@
 #      or this script with GLIBC_BASELINE 2.17);
 #   3. its NEEDED entries are only libc.so.6, libm.so.6, libgcc_s.so.1,
 #      the dynamic loader ld-linux*, and libpthread, libdl, librt (kept
-#      apart from libc before glibc 2.34, so needed by a 2.17 build).
+#      apart from libc before glibc 2.34, so needed by a 2.17 build);
+#   4. its FLAGS_1 entry has NODELETE (build.rs links with -z nodelete): the
+#      loader never unloads it, so an importer's dlclose and dlopen between
+#      instances finds the live instances and FMU states as it left them.
 #
 # Usage: scripts/check-binary.sh PATH_TO_SO [GLIBC_BASELINE]
 # Prints each check and its result; exits 0 if all pass, 1 if one fails,
@@ -159,6 +162,15 @@ fi
 runpath=$(readelf -d "$so" | grep -E '\((RPATH|RUNPATH)\)' || true)
 if [ -n "$runpath" ]; then
     echo "        note: the binary carries a search path: $runpath"
+fi
+
+# ------------------------------------------------------ 4. NODELETE
+# readelf -d: "0x000000006ffffffb (FLAGS_1)            Flags: NOW NODELETE".
+flags_1=$(readelf -d "$so" | awk '/\(FLAGS_1\)/ {sub(/.*Flags: */, ""); print}')
+if [[ " $flags_1 " == *" NODELETE "* ]]; then
+    pass "FLAGS_1: $flags_1 (dlclose never unloads it)"
+else
+    fail "FLAGS_1 lacks NODELETE (${flags_1:-no FLAGS_1 entry}): link with -z nodelete (build.rs)"
 fi
 
 echo

@@ -61,7 +61,7 @@ if [ "$cross" -eq 1 ]; then
     SMA_ACTUATOR_LIBRARY="$target/fmu-binaries/binaries/linux64/SmaBipennateActuator.so" \
         cargo test --workspace --profile fast-release --test fmi_bad_calls --test fmi_derivatives \
         --test fmi_guard_rails --test fmi_lifecycle --test fmi_me_calls --test fmi_me_run \
-        --test fmi_state --test fmi_state_machine
+        --test fmi_reload --test fmi_state --test fmi_state_machine
     step "the package's Rust tests for win64 under wine"
     bash scripts/cross/test-win64-wine.sh
     step "package every platform"

@@ -74,7 +74,7 @@ fn the_fmu_binary_is_portable_and_exports_only_the_fmi_api() {
         "ok:   no Rust-mangled",
         "not newer than this machine's glibc",
         "ok:   NEEDED only among",
-        "check-binary: 6 checks passed",
+        "check-binary: 7 checks passed",
     ] {
         assert!(report.contains(part), "`{part}` missing from:\n{report}");
     }

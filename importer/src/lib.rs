@@ -285,6 +285,14 @@ impl Fmu {
         }
     }
 
+    /// Unloads the binary (dlclose, FreeLibrary), as an importer that
+    /// loads it again for the next instance does; the loader's error if it
+    /// refused. Whether the library really leaves the process is the
+    /// loader's (and the binary's) choice.
+    pub fn close(self) -> Result<(), libloading::Error> {
+        self._library.close()
+    }
+
     /// The raw functions.
     pub fn raw(&self) -> &Functions {
         &self.functions

@@ -7,7 +7,12 @@
 #      dylib exported every Rust symbol);
 #   3. for each: it links only system dylibs (/usr/lib/..., /System/...);
 #   4. the arm64 slice carries a code signature whose page hashes match
-#      (macho-signature.py): Apple Silicon loads no unsigned code.
+#      (macho-signature.py): Apple Silicon loads no unsigned code;
+#   5. for each: thread-local variables (a non-empty __DATA,__thread_vars
+#      section and MH_HAS_TLV_DESCRIPTORS in the header): dyld never unloads
+#      such an image, so an importer's dlclose and dlopen between instances
+#      finds the live instances as it left them (src/fmi2/pin.rs; the Linux
+#      .so has -z nodelete for this, the DLL pins itself).
 # It cannot be run here: built and checked, not run on a Mac.
 #
 # Usage: scripts/cross/check-darwin.sh DYLIB
@@ -63,6 +68,16 @@ for arch in x86_64 arm64; do
         pass "$arch links only system dylibs: $(printf '%s\n' "$libs" | tr '\n' ' ')(install name: $id)"
     else
         fail "$arch links non-system dylibs: $(printf '%s\n' "$bad" | tr '\n' ' ')"
+    fi
+    # Section headers: "Idx Name Size VMA Type", e.g. " 13 __thread_vars 000000a8 ... DATA";
+    # a TLV descriptor is 3 pointers (24 bytes).
+    tlv_size=$(llvm-objdump --macho --section-headers --arch="$arch" "$dylib" \
+        | awk '$2 == "__thread_vars" {print $3; exit}')
+    header=$(llvm-objdump --macho --private-header --arch="$arch" "$dylib")
+    if [ -n "$tlv_size" ] && [ $((16#$tlv_size)) -gt 0 ] && grep -qw MH_HAS_TLV_DESCRIPTORS <<<"$header"; then
+        pass "$arch has thread-local variables ($((16#$tlv_size / 24)) in __thread_vars, MH_HAS_TLV_DESCRIPTORS): dyld never unloads it"
+    else
+        fail "$arch has no thread-local variables (__thread_vars: ${tlv_size:-none}): dyld may unload it on dlclose"
     fi
 done
 

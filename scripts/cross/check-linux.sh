@@ -6,7 +6,9 @@
 #   2. no GLIBC_x.y symbol version newer than BASELINE (default 2.17,
 #      manylinux2014) is referenced;
 #   3. NEEDED only libc, libm, libgcc_s, the loader, and the pieces glibc
-#      before 2.34 kept apart from libc (libpthread, libdl, librt).
+#      before 2.34 kept apart from libc (libpthread, libdl, librt);
+#   4. FLAGS_1 has NODELETE (build.rs links with -z nodelete; zig's linker
+#      takes it too): dlclose never unloads the library.
 #
 # Usage: scripts/cross/check-linux.sh SO [BASELINE]
 # Exit: 0 all pass, 1 a check failed, 2 usage error or missing tool.
@@ -74,6 +76,14 @@ if [ -z "$bad" ]; then
     pass "NEEDED: $(printf '%s\n' "$needed" | tr '\n' ' ')"
 else
     fail "NEEDED outside the system libraries: $(printf '%s\n' "$bad" | tr '\n' ' ')"
+fi
+
+# 4. NODELETE: "0x000000006ffffffb (FLAGS_1)  Flags: NOW NODELETE".
+flags_1=$(readelf -d "$so" | awk '/\(FLAGS_1\)/ {sub(/.*Flags: */, ""); print}')
+if [[ " $flags_1 " == *" NODELETE "* ]]; then
+    pass "FLAGS_1: $flags_1 (dlclose never unloads it)"
+else
+    fail "FLAGS_1 lacks NODELETE (${flags_1:-no FLAGS_1 entry}): link with -z nodelete (build.rs)"
 fi
 
 if [ "$failures" -eq 0 ]; then

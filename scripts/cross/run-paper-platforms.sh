@@ -8,7 +8,10 @@
 #                  the test-only ProcessPrng shim beside it (Debian 12's wine 8
 #                  lacks bcryptprimitives.dll; Windows 10+ has it)
 #   aarch64-linux  aarch64-linux-gnu-gcc importer under qemu-aarch64-static
-# The Mac binary cannot be run here.
+# Each run first unloads and reloads the binary with an idle instance left
+# alive (an importer such as fmi4c does): the run's instance must get another
+# handle and the idle one must still answer, at ambient (paper_protocol.c;
+# the handles go to stderr). The Mac binary cannot be run here.
 #
 # Usage: scripts/cross/run-paper-platforms.sh [BINARIES_DIR]
 #   BINARIES_DIR: the binaries/ folder build-fmu-binaries.sh wrote (default:

@@ -22,6 +22,7 @@ pub mod instance;
 mod logger;
 pub mod machine;
 mod outcome;
+mod pin;
 mod registry;
 mod settings;
 mod simulation;

@@ -12,7 +12,14 @@
  * minimum martensite fraction and the temperature at the cycle start, each
  * in SI units with %.17g and as the bits of the double (hex), so two runs
  * can be compared exactly without trusting two printf implementations.
- * Exit status: 0 on success, 1 if a call fails, 2 on a usage error.
+ * Exit status: 0 on success, 1 if a call or a check fails, 2 on a usage error.
+ *
+ * Before the run it does what some importers do (fmi4c; FreeLibrary and
+ * LoadLibrary on Windows): it creates an idle instance, unloads the binary
+ * (dlclose, FreeLibrary) and loads it again. The FMU keeps its library loaded
+ * (src/fmi2/pin.rs), so the run's instance must get another handle than the
+ * idle one, and the idle one must still answer through the new load, at the
+ * ambient temperature (298.15 K) and untouched by the run; stderr says so.
  *
  * Only the FMI 2.0 types this program needs are declared (fmi2Functions.h
  * is not vendored); they follow fmi2TypesPlatform.h / fmi2FunctionTypes.h. */
@@ -27,6 +34,7 @@
 #include <windows.h>
 typedef HMODULE library;
 static library open_library(const char *path) { return LoadLibraryA(path); }
+static int close_library(library lib) { return FreeLibrary(lib) != 0; }
 static void *symbol(library lib, const char *name) {
     return (void *)(uintptr_t)GetProcAddress(lib, name);
 }
@@ -34,6 +42,7 @@ static void *symbol(library lib, const char *name) {
 #include <dlfcn.h>
 typedef void *library;
 static library open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static int close_library(library lib) { return dlclose(lib) == 0; }
 static void *symbol(library lib, const char *name) { return dlsym(lib, name); }
 #endif
 
@@ -75,6 +84,7 @@ enum { VR_VOLTAGE = 1, VR_FORCE = 10, VR_STROKE = 11, VR_TEMPERATURE = 12, VR_ST
 #define STOP_TIME 50.0
 #define OUTPUT_STEP 0.01
 #define GRID_STEPS 5000 /* STOP_TIME / OUTPUT_STEP */
+#define AMBIENT 298.15  /* the start value of ambient_temperature (K) */
 
 typedef struct {
     Instantiate instantiate;
@@ -100,6 +110,8 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     va_end(args);
     fputc('\n', stderr);
 }
+
+static fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
 
 static int load_api(library lib, Api *api) {
     void *f[10];
@@ -226,15 +238,56 @@ static void print_cycles(const Cycle *cycles) {
     }
 }
 
-/* Instantiates, initializes at t = 0 with 7 V, runs, terminates. */
-static int simulate(const Api *api, const char *guid, Cycle *cycles) {
-    static fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
+/* An instance initialized at t = 0 and left idle; NULL if a call fails. */
+static fmi2Component idle_instance(const Api *api, const char *guid) {
+    fmi2Component c = api->instantiate("idle", fmi2CoSimulation, guid, "", &callbacks, 0, 0);
+    if (!c) {
+        fprintf(stderr, "paper_protocol: fmi2Instantiate (idle) returned NULL\n");
+        return NULL;
+    }
+    if (check(api->setup_experiment(c, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment", 0.0) &&
+        check(api->enter_init(c), "fmi2EnterInitializationMode", 0.0) &&
+        check(api->exit_init(c), "fmi2ExitInitializationMode", 0.0))
+        return c;
+    api->free_instance(c);
+    return NULL;
+}
+
+/* The idle instance, reached through the reloaded library: still there, at
+ * the ambient temperature. */
+static int check_idle(const Api *api, fmi2Component idle) {
+    const fmi2ValueReference vr = VR_TEMPERATURE;
+    double t = 0.0;
+    fmi2Status s = api->get_real(idle, &vr, 1, &t);
+    if (s != 0) {
+        fprintf(stderr, "paper_protocol: the idle instance is gone after the reload (fmi2GetReal: "
+                        "status %d): the library was unloaded\n", s);
+        return 0;
+    }
+    if (t != AMBIENT) {
+        fprintf(stderr, "paper_protocol: the idle instance is at %.17g K, not %.17g K\n", t,
+                AMBIENT);
+        return 0;
+    }
+    return 1;
+}
+
+/* Instantiates, initializes at t = 0 with 7 V, runs, terminates; the
+ * instance must not be `idle` (created before the reload). */
+static int simulate(const Api *api, const char *guid, fmi2Component idle, Cycle *cycles) {
     const fmi2ValueReference vr_voltage = VR_VOLTAGE;
     double u = voltage_at(0.0);
     int ok;
     fmi2Component c = api->instantiate("paper", fmi2CoSimulation, guid, "", &callbacks, 0, 0);
     if (!c) {
         fprintf(stderr, "paper_protocol: fmi2Instantiate returned NULL\n");
+        return 0;
+    }
+    fprintf(stderr, "paper_protocol: reload: idle instance %p from the first load, %p after it\n",
+            idle, c);
+    if (c == idle) {
+        fprintf(stderr, "paper_protocol: the reloaded library handed out the idle instance's "
+                        "handle again\n");
         return 0;
     }
     ok = check(api->setup_experiment(c, 0, 0.0, 0.0, 1, STOP_TIME), "fmi2SetupExperiment", 0.0) &&
@@ -250,6 +303,7 @@ int main(int argc, char **argv) {
     Api api;
     Cycle cycles[CYCLES] = {{0}};
     library lib;
+    fmi2Component idle;
     if (argc != 3) {
         fprintf(stderr, "usage: %s BINARY GUID\n", argv[0]);
         return 2;
@@ -259,7 +313,22 @@ int main(int argc, char **argv) {
         fprintf(stderr, "paper_protocol: cannot load %s\n", argv[1]);
         return 1;
     }
-    if (!load_api(lib, &api) || !simulate(&api, argv[2], cycles)) return 1;
+    if (!load_api(lib, &api) || !(idle = idle_instance(&api, argv[2]))) return 1;
+    /* Unloaded and loaded again, the idle instance left as it is. */
+    if (!close_library(lib)) {
+        fprintf(stderr, "paper_protocol: cannot unload %s\n", argv[1]);
+        return 1;
+    }
+    lib = open_library(argv[1]);
+    if (!lib) {
+        fprintf(stderr, "paper_protocol: cannot load %s again\n", argv[1]);
+        return 1;
+    }
+    if (!load_api(lib, &api) || !simulate(&api, argv[2], idle, cycles) || !check_idle(&api, idle))
+        return 1;
+    fprintf(stderr, "paper_protocol: reload: the idle instance still at %.10g K after the run\n",
+            AMBIENT);
+    api.free_instance(idle);
     print_cycles(cycles);
     return 0;
 }
