@@ -257,6 +257,28 @@ fn an_integrator_step_over_a_switching_value_asks_for_the_event() {
 }
 
 #[test]
+fn a_start_found_only_past_the_whole_band_is_said_not_silently_skipped() {
+    // An importer that ignores the indicators and steps from below A_s' to
+    // 10 K above it (past A_f' = A_s' + 4.6 K): the event is asked for, and
+    // the transformation, which can no longer be taken up, is a warning.
+    let mut i = me_continuous("late");
+    assert_eq!(i.enter_event_mode(), Status::Ok);
+    assert_eq!(i.set_real(&[vr::VOLTAGE], &[7.0]), Status::Ok);
+    i.new_discrete_states().unwrap();
+    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
+    let x = i.get_continuous_states(NX).unwrap();
+    let x0 = exact_zero(&mut i, &x).expect("A_s'");
+    let beyond = [x0[0] + 10.0, x0[1], x0[2], x0[3]];
+    assert_eq!(i.set_continuous_states(&beyond), Status::Ok);
+    assert_eq!(i.completed_integrator_step(true), Ok((true, false)));
+    assert_eq!(i.enter_event_mode(), Status::Ok);
+    let (status, info) = i.new_discrete_states_status();
+    assert_eq!(status, Status::Warning);
+    assert!(!info.unwrap().terminate_simulation);
+    assert_eq!(branch(&i), 0);
+}
+
+#[test]
 fn relations_are_frozen_in_continuous_time_mode() {
     let mut i = me_continuous("frozen");
     assert_eq!(i.enter_event_mode(), Status::Ok);

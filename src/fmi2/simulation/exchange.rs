@@ -102,8 +102,8 @@ pub struct DiscreteUpdate {
     /// The branch before and after.
     pub branches: (Branch, Branch),
     pub states_changed: bool,
-    /// The message for the state limits passed since the last event
-    /// (fmi2Warning), if any.
+    /// The message (fmi2Warning), if any: the state limits passed since the
+    /// last event, a transformation start found only past its band.
     pub limit_message: Option<String>,
     /// terminateSimulation: a limit was passed with `limit_action` =
     /// discard (at this event or before).
@@ -264,39 +264,51 @@ impl Simulation {
     /// 2.0.5 section 2.1.3 defines no fmi2Discard for this function).
     pub fn new_discrete_states(&mut self) -> Outcome<DiscreteUpdate> {
         let before = self.live().branch();
-        if let Err(why) = self.discrete_change() {
-            self.terminated = true;
-            let states_changed = std::mem::take(&mut self.exchange_mut().states_changed);
-            return Ok(DiscreteUpdate {
-                branches: (before, before),
-                states_changed,
-                limit_message: Some(format!(
-                    "{why}; terminateSimulation = true, the state stays at t = {} s; call \
-                     fmi2Terminate",
-                    self.time
-                )),
-                terminate: true,
-            });
-        }
+        let skipped = match self.discrete_change() {
+            Ok(skipped) => skipped,
+            Err(why) => return Ok(self.terminate_at_event(before, why)),
+        };
         let after = self.live().branch();
         self.freeze_relations().map_err(no_discard)?;
         let limit_message = self.limits_at_event().map_err(no_discard)?;
         let states_changed = std::mem::take(&mut self.exchange_mut().states_changed);
+        let messages: Vec<String> = [skipped, limit_message].into_iter().flatten().collect();
         Ok(DiscreteUpdate {
             branches: (before, after),
             states_changed,
-            limit_message,
+            limit_message: (!messages.is_empty()).then(|| messages.join("; ")),
             terminate: self.terminated,
         })
     }
 
+    /// The update of an event whose discrete change failed: the state as it
+    /// was, terminateSimulation with the reason.
+    fn terminate_at_event(&mut self, branch: Branch, why: String) -> DiscreteUpdate {
+        self.terminated = true;
+        let states_changed = std::mem::take(&mut self.exchange_mut().states_changed);
+        DiscreteUpdate {
+            branches: (branch, branch),
+            states_changed,
+            limit_message: Some(format!(
+                "{why}; terminateSimulation = true, the state stays at t = {} s; call \
+                 fmi2Terminate",
+                self.time
+            )),
+            terminate: true,
+        }
+    }
+
     /// The discrete change of an event: the pending load step, else the
-    /// pending crossing. On failure nothing has changed.
-    fn discrete_change(&mut self) -> Result<(), String> {
+    /// pending crossing. On failure nothing has changed. A transformation
+    /// start found only after the wire had passed its whole band (an
+    /// importer that stepped over the event, caught late by
+    /// fmi2CompletedIntegratorStep) cannot be taken up any more: the message
+    /// says so (fmi2Warning) instead of leaving it unsaid.
+    fn discrete_change(&mut self) -> Result<Option<String>, String> {
         let t = self.time;
         if self.load_pending() {
             let (load, backup) = (self.inputs.load_force, self.actuator.clone());
-            return self.apply_inputs().map_err(|f| {
+            return self.apply_inputs().map(|()| None).map_err(|f| {
                 self.actuator = backup;
                 format!(
                     "the load step to {load} N set in Continuous-Time Mode, taken up at t = {t} \
@@ -305,14 +317,27 @@ impl Simulation {
                 )
             });
         }
-        match self.exchange_mut().pending.take() {
-            Some(i) => self
-                .live()
-                .cross(i)
-                .map(|_| ())
-                .map_err(|e| format!("the branch switch at t = {t} s failed: {e}")),
-            None => Ok(()),
+        let Some(i) = self.exchange_mut().pending.take() else {
+            return Ok(None);
+        };
+        let a = self.live();
+        let switched = a
+            .cross(i)
+            .map_err(|e| format!("the branch switch at t = {t} s failed: {e}"))?;
+        // Off the branch the indicator is the start's: still past zero after
+        // a refused switch means the band was passed (or left) unseen.
+        let started = a.kinetic_switching().is_ok_and(|s| s[i].value() > 0.0);
+        if switched || a.branch() != Branch::None || !started {
+            return Ok(None);
         }
+        let which = ["reverse (austenite)", "forward (martensite)"][i];
+        Ok(Some(format!(
+            "at t = {t} s the {which} transformation's start was found only past the end of \
+             its band: the importer's step went over the event, and the transformation is \
+             skipped (martensite_fraction stays {}); locate the event indicators' zero \
+             crossings or take smaller steps",
+            a.outputs().martensite_fraction
+        )))
     }
 
     /// The guard at an event: non-finite values are an Error; the state
