@@ -1,7 +1,8 @@
 //! SMA bipennate actuator: the model of "Design and development of
 //! non-magnetic hierarchical actuator powered by shape memory alloy based
 //! bipennate muscle" (Joule-heated NiTi wires in a bipennate arrangement) as
-//! pure Rust, a stiff integrator for it, and an FMI 2.0 Co-Simulation unit.
+//! pure Rust, a stiff integrator for it, and an FMI 2.0 unit (Co-Simulation
+//! and Model Exchange).
 //! This package is the FMU and nothing else (its `.so` is the FMU binary).
 //!
 //! Layers, each knowing nothing of the one above: [`float`] (float

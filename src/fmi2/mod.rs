@@ -1,13 +1,14 @@
-//! The FMI 2.0 Co-Simulation interface of the actuator.
+//! The FMI 2.0 interfaces of the actuator: Co-Simulation and Model Exchange.
 //!
-//! Layers, following the Reference FMUs: [`ffi`] is the C glue (the 34
-//! exported functions), [`instance`] the state machine and the operations
-//! behind each function (its child `cosim` the Co-Simulation ones),
+//! Layers, following the Reference FMUs: [`ffi`] is the C glue (the 44
+//! exported functions: 34 common and Co-Simulation, 10 Model Exchange),
+//! [`instance`] the state machine and the operations behind each function
+//! (its children `cosim` and `model_exchange`),
 //! `simulation` the model part an FMU state saves, [`variables`] the
 //! variable table generated from `modelDescription/variables.toml` and its
 //! binding to `settings` and the model, [`fmu_state`] saving and
 //! serializing states, `registry` the live instances and states behind the
-//! importer's handles.
+//! importer's handles (`pin` keeps the library loaded while it has any).
 //!
 //! Imports go one way (tests/module_imports.rs checks it): types, small ->
 //! machine, outcome, registry -> settings -> variables -> simulation ->

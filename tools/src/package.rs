@@ -201,7 +201,7 @@ pub fn documentation_html(
         "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 6px}",
         "th{background:#eee}</style></head>\n<body>\n",
         "<h1>SmaBipennateActuator</h1>\n",
-        "<p>An FMI 2.0 Co-Simulation model of a bipennate actuator driven by ",
+        "<p>An FMI 2.0 model (Co-Simulation and Model Exchange) of a bipennate actuator driven by ",
         "Joule-heated NiTi shape-memory-alloy wires: the voltage heats the wire, ",
         "the martensite turns to austenite, the wire contracts against a bias ",
         "spring and the arm delivers a muscle force and a stroke. Heat balance, ",

@@ -1,7 +1,7 @@
 //! The Co-Simulation operations of an instance: stepping, input and output
 //! derivatives, directional derivatives and the status queries. A child of
-//! [`instance`](super), so it uses the instance's private helpers; a future
-//! Model Exchange module sits beside it the same way.
+//! [`instance`](super), so it uses the instance's private helpers; the
+//! Model Exchange module (`model_exchange`) sits beside it the same way.
 
 use super::{finite, resolve, Instance};
 use crate::fmi2::outcome::{Failure, Outcome};

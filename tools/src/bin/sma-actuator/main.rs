@@ -32,7 +32,7 @@ enum Command {
     /// Table 1), print the per-cycle table beside the paper's figures, and
     /// write a CSV time series and a PNG plot.
     Simulate(simulate::SimulateArgs),
-    /// Build the FMI 2.0 Co-Simulation archive SmaBipennateActuator.fmu.
+    /// Build the FMI 2.0 archive SmaBipennateActuator.fmu (Co-Simulation and Model Exchange).
     Package(package_cmd::PackageArgs),
     /// Run the sensitivity sweep of the paper's Fig. 6: Spearman's rho of each
     /// design factor with the peak force, samples as CSV, tornado plot and
