@@ -224,9 +224,16 @@ impl Model {
         u: &Inputs,
     ) -> (f64, f64) {
         let latent = self.wire.latent;
-        let k = self
-            .law
-            .xi_coefficient(cl.d_strain_d_modulus, modulus, sigma, temp);
+        // k only multiplies η_T and η_σ, both 0 off a transformation (most
+        // of a building day): skip its divisions there (k · 0 is 0 either
+        // way, so the results are the same bits).
+        let transforming = fr.eta_t != 0.0 || fr.eta_sigma != 0.0;
+        let k = if transforming {
+            self.law
+                .xi_coefficient(cl.d_strain_d_modulus, modulus, sigma, temp)
+        } else {
+            0.0
+        };
         let a11 = self.wire.heat_capacity - latent * fr.eta_t;
         let a12 = -latent * fr.eta_sigma;
         let a21 = modulus * k * fr.eta_t - self.law.theta;
