@@ -257,10 +257,13 @@ fn an_integrator_step_over_a_switching_value_asks_for_the_event() {
 }
 
 #[test]
-fn a_start_found_only_past_the_whole_band_is_said_not_silently_skipped() {
+fn a_start_found_only_past_the_whole_band_is_completed_adiabatically() {
     // An importer that ignores the indicators and steps from below A_s' to
     // 10 K above it (past A_f' = A_s' + 4.6 K): the event is asked for, and
-    // the transformation, which can no longer be taken up, is a warning.
+    // the transformation is completed at once: the latent heat absorbed
+    // cools the wire (ΔH/c_p = 28.7 K for all of it) and the recovery stress
+    // raises the band, until the wire is back inside it (measured: -2.82 K,
+    // ξ 0.90); the reverse branch runs on. Said with fmi2Warning.
     let mut i = me_continuous("late");
     assert_eq!(i.enter_event_mode(), Status::Ok);
     assert_eq!(i.set_real(&[vr::VOLTAGE], &[7.0]), Status::Ok);
@@ -274,8 +277,27 @@ fn a_start_found_only_past_the_whole_band_is_said_not_silently_skipped() {
     assert_eq!(i.enter_event_mode(), Status::Ok);
     let (status, info) = i.new_discrete_states_status();
     assert_eq!(status, Status::Warning);
-    assert!(!info.unwrap().terminate_simulation);
-    assert_eq!(branch(&i), 0);
+    let info = info.unwrap();
+    assert!(
+        info.values_of_continuous_states_changed && !info.terminate_simulation,
+        "{:?} {:?}",
+        info,
+        i.messages().last()
+    );
+    assert_eq!(branch(&i), 1, "on the reverse branch, inside its band");
+    let after = i.get_continuous_states(NX).unwrap();
+    let xi = i.get_real(&[vr::MARTENSITE_FRACTION]).unwrap()[0];
+    // The heat balance of the jump: m c_p ΔT = m ΔH Δξ (Table 1).
+    let dt = after[0] - beyond[0];
+    assert!(dt < -1.0 && xi > 0.0 && xi < 1.0, "ΔT {dt} K, ξ {xi}");
+    assert!(
+        (dt - 24000.0 / 836.8 * (xi - 1.0)).abs() < 1e-9,
+        "ΔT {dt} K, ξ {xi}"
+    );
+    assert!(after[1] > beyond[1], "the recovery stress rises");
+    // The new relations hold: no event at once again.
+    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
+    assert_eq!(i.completed_integrator_step(true), Ok((false, false)));
 }
 
 #[test]

@@ -19,6 +19,7 @@ use crate::solver::{Outcome, Radau5, SolverConfig, SolverError, Stats};
 use serde::{Deserialize, Serialize};
 
 pub mod exchange;
+mod late;
 
 /// Branch switches allowed in one `advance_to` call; more means chattering.
 const MAX_SWITCHES: u32 = 10_000;

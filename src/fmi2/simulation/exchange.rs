@@ -46,7 +46,7 @@ use crate::fmi2::outcome::{Failure, Outcome};
 use crate::fmi2::settings::LimitAction;
 use crate::fmi2::variables::NUMBER_OF_EVENT_INDICATORS;
 use crate::physics::actuator::exchange::{
-    INDICATORS, KINETIC_INDICATORS, LIMIT_INDICATORS, NOMINALS, STATES,
+    Crossing, INDICATORS, KINETIC_INDICATORS, LIMIT_INDICATORS, NOMINALS, STATES,
 };
 use crate::physics::kinetics::Switching;
 use crate::physics::limits::{self, LimitSet};
@@ -302,8 +302,8 @@ impl Simulation {
     /// pending crossing. On failure nothing has changed. A transformation
     /// start found only after the wire had passed its whole band (an
     /// importer that stepped over the event, caught late by
-    /// fmi2CompletedIntegratorStep) cannot be taken up any more: the message
-    /// says so (fmi2Warning) instead of leaving it unsaid.
+    /// fmi2CompletedIntegratorStep) is completed at once, the state jumping
+    /// (valuesOfContinuousStatesChanged); the message (fmi2Warning) says so.
     fn discrete_change(&mut self) -> Result<Option<String>, String> {
         let t = self.time;
         if self.load_pending() {
@@ -320,23 +320,29 @@ impl Simulation {
         let Some(i) = self.exchange_mut().pending.take() else {
             return Ok(None);
         };
-        let a = self.live();
-        let switched = a
+        let before = self.live().outputs();
+        let crossing = self
+            .live()
             .cross(i)
             .map_err(|e| format!("the branch switch at t = {t} s failed: {e}"))?;
-        // Off the branch the indicator is the start's: still past zero after
-        // a refused switch means the band was passed (or left) unseen.
-        let started = a.kinetic_switching().is_ok_and(|s| s[i].value() > 0.0);
-        if switched || a.branch() != Branch::None || !started {
+        if crossing != Crossing::CompletedLate {
             return Ok(None);
         }
+        self.exchange_mut().states_changed = true;
+        let after = self.live().outputs();
         let which = ["reverse (austenite)", "forward (martensite)"][i];
         Ok(Some(format!(
             "at t = {t} s the {which} transformation's start was found only past the end of \
-             its band: the importer's step went over the event, and the transformation is \
-             skipped (martensite_fraction stays {}); locate the event indicators' zero \
-             crossings or take smaller steps",
-            a.outputs().martensite_fraction
+             its band: the importer's step went over the event; the transformation is \
+             completed at once, adiabatically (wire_temperature {:.3} -> {:.3} K, \
+             martensite_fraction {:.4} -> {:.4}, stress {:.2} -> {:.2} MPa); locate the event \
+             indicators' zero crossings or take smaller steps",
+            before.wire_temperature,
+            after.wire_temperature,
+            before.martensite_fraction,
+            after.martensite_fraction,
+            before.stress / 1e6,
+            after.stress / 1e6
         )))
     }
 

@@ -6,10 +6,22 @@
 //! [`Actuator::advance_to`], so both interfaces share one model.
 
 use super::{check_inputs, Actuator, ModelError, NoEquilibrium};
-use crate::physics::kinetics::Switching;
+use crate::physics::kinetics::{Branch, Switching};
 use crate::physics::limits::{Indicators, Limit};
 use crate::physics::model::{slot, state, InputTrack, Inputs, STRESS_SCALE};
 use crate::solver::{OdeSystem, MAX_EVENTS};
+
+/// What a located kinetic crossing did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Crossing {
+    /// The branch switched.
+    Switched,
+    /// The branch stayed (the crossing changed nothing).
+    Unchanged,
+    /// A start found past the end of its band: the transformation was
+    /// completed at once and the state (T, σ) jumped.
+    CompletedLate,
+}
 
 /// Number of continuous states: [T (K), σ (Pa), E_el (J), E_conv (J)].
 pub const STATES: usize = 4;
@@ -144,10 +156,22 @@ impl Actuator {
     /// The event handling of [`Actuator::advance_to`] at a zero crossing of
     /// the kinetic indicator `index` (< [`KINETIC_INDICATORS`]) that the
     /// importer located: the branch is re-selected as after a solver event.
-    /// Returns whether the branch changed.
-    pub fn cross(&mut self, index: usize) -> Result<bool, ModelError> {
+    /// A start found only past the end of its band (the importer stepped
+    /// over it) is completed at once (`late`: the adiabatic jump of T and σ).
+    pub fn cross(&mut self, index: usize) -> Result<Crossing, ModelError> {
         debug_assert!(index < KINETIC_INDICATORS, "a kinetic indicator");
-        self.switch_at(index)
+        if self.switch_at(index)? {
+            return Ok(Crossing::Switched);
+        }
+        // Off a branch the indicator is its start's: still past zero after
+        // a refused switch, the band was passed unseen.
+        let started =
+            self.branch() == Branch::None && self.kinetic_switching()?[index].value() > 0.0;
+        if !started {
+            return Ok(Crossing::Unchanged);
+        }
+        self.complete_late_start(index)?;
+        Ok(Crossing::CompletedLate)
     }
 
     /// Sets the inputs in Continuous-Time Mode: the branch stays frozen and
