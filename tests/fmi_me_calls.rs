@@ -198,19 +198,26 @@ fn exact_zero(i: &mut Instance, x: &[f64]) -> Option<[f64; NX]> {
     None
 }
 
-fn branch(i: &Instance) -> i32 {
-    i.get_integer(&[vr::TRANSFORMATION_BRANCH]).unwrap()[0]
-}
-
-#[test]
-fn an_exact_zero_at_the_switching_value_is_not_a_root_the_importer_can_land_on() {
-    let mut i = me_continuous("zero");
+/// An instance heating at 7 V in Continuous-Time Mode, and the state where
+/// its raw reverse start indicator is exactly 0 (T = A_s' bit for bit).
+fn heating_at_austenite_start(name: &str) -> (Instance<'static>, [f64; NX]) {
+    let mut i = me_continuous(name);
     assert_eq!(i.enter_event_mode(), Status::Ok);
     assert_eq!(i.set_real(&[vr::VOLTAGE], &[7.0]), Status::Ok);
     i.new_discrete_states().unwrap();
     assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
     let x = i.get_continuous_states(NX).unwrap();
     let x0 = exact_zero(&mut i, &x).expect("a state where the raw z0 is exactly 0");
+    (i, x0)
+}
+
+fn branch(i: &Instance) -> i32 {
+    i.get_integer(&[vr::TRANSFORMATION_BRANCH]).unwrap()[0]
+}
+
+#[test]
+fn an_exact_zero_at_the_switching_value_is_not_a_root_the_importer_can_land_on() {
+    let (mut i, x0) = heating_at_austenite_start("zero");
     // At T = A_s' bit for bit the raw indicator is 0.0: still the domain
     // z <= 0 (FMI 2.0: not a crossing), and the reported one is -1e-9, so
     // an integrator's root finder cannot stop here and re-arm past it
@@ -241,13 +248,7 @@ fn an_exact_zero_at_the_switching_value_is_not_a_root_the_importer_can_land_on()
 fn an_integrator_step_over_a_switching_value_asks_for_the_event() {
     // The safety net for importers that miss a root: a step that ends
     // past A_s' (the raw relation changed) asks for an event.
-    let mut i = me_continuous("net");
-    assert_eq!(i.enter_event_mode(), Status::Ok);
-    assert_eq!(i.set_real(&[vr::VOLTAGE], &[7.0]), Status::Ok);
-    i.new_discrete_states().unwrap();
-    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
-    let x = i.get_continuous_states(NX).unwrap();
-    let x0 = exact_zero(&mut i, &x).expect("A_s'");
+    let (mut i, x0) = heating_at_austenite_start("net");
     let past = [x0[0] + 0.5, x0[1], x0[2], x0[3]];
     assert_eq!(i.set_continuous_states(&past), Status::Ok);
     assert_eq!(i.completed_integrator_step(true), Ok((true, false)));
@@ -264,13 +265,7 @@ fn a_start_found_only_past_the_whole_band_is_completed_adiabatically() {
     // cools the wire (ΔH/c_p = 28.7 K for all of it) and the recovery stress
     // raises the band, until the wire is back inside it (measured: -2.82 K,
     // ξ 0.90); the reverse branch runs on. Said with fmi2Warning.
-    let mut i = me_continuous("late");
-    assert_eq!(i.enter_event_mode(), Status::Ok);
-    assert_eq!(i.set_real(&[vr::VOLTAGE], &[7.0]), Status::Ok);
-    i.new_discrete_states().unwrap();
-    assert_eq!(i.enter_continuous_time_mode(), Status::Ok);
-    let x = i.get_continuous_states(NX).unwrap();
-    let x0 = exact_zero(&mut i, &x).expect("A_s'");
+    let (mut i, x0) = heating_at_austenite_start("late");
     let beyond = [x0[0] + 10.0, x0[1], x0[2], x0[3]];
     assert_eq!(i.set_continuous_states(&beyond), Status::Ok);
     assert_eq!(i.completed_integrator_step(true), Ok((true, false)));
