@@ -320,14 +320,16 @@ impl Simulation {
         let Some(i) = self.exchange_mut().pending.take() else {
             return Ok(None);
         };
-        let before = self.live().outputs();
         let crossing = self
             .live()
             .cross(i)
             .map_err(|e| format!("the branch switch at t = {t} s failed: {e}"))?;
-        if crossing != Crossing::CompletedLate {
+        let Crossing::CompletedLate {
+            from: [temp, sigma, xi],
+        } = crossing
+        else {
             return Ok(None);
-        }
+        };
         self.exchange_mut().states_changed = true;
         let after = self.live().outputs();
         let which = ["reverse (austenite)", "forward (martensite)"][i];
@@ -337,11 +339,11 @@ impl Simulation {
              completed at once, adiabatically (wire_temperature {:.3} -> {:.3} K, \
              martensite_fraction {:.4} -> {:.4}, stress {:.2} -> {:.2} MPa); locate the event \
              indicators' zero crossings or take smaller steps",
-            before.wire_temperature,
+            temp,
             after.wire_temperature,
-            before.martensite_fraction,
+            xi,
             after.martensite_fraction,
-            before.stress / 1e6,
+            sigma / 1e6,
             after.stress / 1e6
         )))
     }

@@ -12,15 +12,15 @@ use crate::physics::model::{slot, state, InputTrack, Inputs, STRESS_SCALE};
 use crate::solver::{OdeSystem, MAX_EVENTS};
 
 /// What a located kinetic crossing did.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Crossing {
     /// The branch switched.
     Switched,
     /// The branch stayed (the crossing changed nothing).
     Unchanged,
     /// A start found past the end of its band: the transformation was
-    /// completed at once and the state (T, σ) jumped.
-    CompletedLate,
+    /// completed at once and the state jumped from (T [K], σ [Pa], ξ).
+    CompletedLate { from: [f64; 3] },
 }
 
 /// Number of continuous states: [T (K), σ (Pa), E_el (J), E_conv (J)].
@@ -170,8 +170,8 @@ impl Actuator {
         if !started {
             return Ok(Crossing::Unchanged);
         }
-        self.complete_late_start(index)?;
-        Ok(Crossing::CompletedLate)
+        let from = self.complete_late_start(index)?;
+        Ok(Crossing::CompletedLate { from })
     }
 
     /// Sets the inputs in Continuous-Time Mode: the branch stays frozen and

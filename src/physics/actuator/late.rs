@@ -32,8 +32,9 @@ const NEWTON: usize = 50;
 impl Actuator {
     /// Completes the transformation of kinetic indicator `index` (0 reverse,
     /// 1 forward) whose start was found past the end of its band: the state
-    /// jumps (T, σ) and the branch is re-selected at the new point.
-    pub(super) fn complete_late_start(&mut self, index: usize) -> Result<(), ModelError> {
+    /// jumps (T, σ) and the branch is re-selected at the new point. Returns
+    /// (T, σ, ξ) before the jump.
+    pub(super) fn complete_late_start(&mut self, index: usize) -> Result<[f64; 3], ModelError> {
         let t = self.time;
         let fail = |_: NoEquilibrium| ModelError::NoEquilibrium { t };
         let branch = [Branch::Reverse, Branch::Forward][index];
@@ -63,7 +64,7 @@ impl Actuator {
             outputs: self.outputs(),
         });
         self.solver.restart();
-        Ok(())
+        Ok([start.temp, start.sigma, start.xi])
     }
 
     /// (T⁺, σ⁺) of the completion (see the module documentation), found on
