@@ -42,8 +42,9 @@ enum Command {
     /// and stroke for N = 1..5 beside the paper's figures, CSV and PNG.
     Hierarchy(studies::HierarchyArgs),
     /// The validity envelope: peak and final stress and temperature for
-    /// steady voltages and duty cycles, and which limit each run crosses
-    /// when (the README's envelope table).
+    /// steady voltages, duty cycles or a building schedule, over any
+    /// duration (a day, a year), under one or both constitutive laws, and
+    /// which limit each run crosses when (the README's envelope tables).
     Envelope(envelope::EnvelopeArgs),
 }
 
