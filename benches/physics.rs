@@ -12,9 +12,9 @@
 
 mod fmi_boundary;
 
-use sma_actuator::physics::{Actuator, Inputs, Parameters};
-use sma_actuator::protocol::Protocol;
-use sma_actuator::solver::SolverConfig;
+use radau5::SolverConfig;
+use sma_model::protocol::Protocol;
+use sma_model::{Actuator, Inputs, Parameters};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;

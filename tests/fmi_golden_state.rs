@@ -11,6 +11,7 @@ mod fmi_support;
 use fmi2_importer::{Instance, Status};
 use fmi_support::*;
 use sma_actuator::fmi2::fmu_state::{fnv1a, HEADER};
+use sma_actuator::fmi2::snapshot::FORMAT;
 use sma_actuator::fmi2::variables::{vr, NUMBER_OF_EVENT_INDICATORS, STATES};
 use std::path::PathBuf;
 
@@ -161,4 +162,68 @@ fn a_model_exchange_state_of_format_5_continues_bit_identically() {
         || me_at_two_seconds("golden-me"),
         me_continuation,
     );
+}
+
+/// The field names of a JSON value, depth first in their order, with their
+/// paths (array elements share their array's path).
+fn schema(v: &serde_json::Value, path: &str, out: &mut Vec<String>) {
+    match v {
+        serde_json::Value::Object(map) => {
+            for (k, v) in map {
+                let p = format!("{path}/{k}");
+                out.push(p.clone());
+                schema(v, &p, out);
+            }
+        }
+        serde_json::Value::Array(items) => {
+            let mut seen = Vec::new();
+            for item in items {
+                let mut fields = Vec::new();
+                schema(item, path, &mut fields);
+                if !seen.contains(&fields) {
+                    seen.push(fields);
+                }
+            }
+            out.extend(seen.into_iter().flatten());
+        }
+        _ => {}
+    }
+}
+
+fn fields_of(bytes: &[u8]) -> Vec<String> {
+    let json: serde_json::Value = serde_json::from_slice(&bytes[HEADER..]).unwrap();
+    let mut out = Vec::new();
+    schema(&json, "", &mut out);
+    out
+}
+
+/// The format version is the snapshot's, not the solver's or the model's:
+/// the state this build writes at the golden state's instant has exactly the
+/// fields (names, nesting, order) of the golden state of its format. A field
+/// a layer keeps for itself is not written; a field added to a checkpoint
+/// fails here until the format version goes up (and new golden states are
+/// written).
+#[test]
+fn this_build_writes_the_fields_of_its_format() {
+    for (name, mut i) in [
+        ("cs-format5", {
+            let mut i = ready("fields-cs");
+            run(&mut i, 0.0, 0.25, 12, 7.0);
+            i
+        }),
+        ("me-format5", me_at_two_seconds("fields-me")),
+    ] {
+        let golden = std::fs::read(golden(&format!("{name}.state"))).unwrap();
+        let saved = i.get_fmu_state().unwrap();
+        let bytes = i.serialize_fmu_state(&saved).unwrap();
+        assert_eq!(format_of(&bytes), FORMAT);
+        if format_of(&golden) == FORMAT {
+            assert_eq!(
+                fields_of(&bytes),
+                fields_of(&golden),
+                "{name}: the snapshot's fields changed: raise snapshot::FORMAT"
+            );
+        }
+        i.free_fmu_state(saved);
+    }
 }

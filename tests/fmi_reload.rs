@@ -18,7 +18,7 @@ use fmi2_importer::types::{fmi2Component, fmi2Error, fmi2OK, fmi2Status};
 use fmi2_importer::{Fmu, Functions, Instance};
 use fmi_support::{library_path, GUID, OUTPUTS};
 use sma_actuator::fmi2::variables::vr;
-use sma_actuator::protocol::Protocol;
+use sma_model::protocol::Protocol;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 

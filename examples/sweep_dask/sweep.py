@@ -50,7 +50,7 @@ FACTORS = [
     ("convection_coefficient", "h_T", "convection_coefficient_W_per_m2K", 1.0, 40.0, 100.0, False),
 ]
 
-#: The paper's protocol (src/protocol.rs, Protocol::default()).
+#: The paper's protocol (crates/sma-model/src/protocol.rs, Protocol::default()).
 ON_TIME, OFF_TIME, CYCLES, STOP_TIME = 10.0, 15.0, 2, 50.0
 
 #: A sample is usable when the wire stayed at or below this (K), as the

@@ -26,13 +26,12 @@ use super::machine::Mode;
 use super::outcome::{Failure, Outcome};
 use super::registry::{lock, Registry};
 use super::simulation::Simulation;
+use super::snapshot::{Snapshot, FORMAT as VERSION};
 use super::types::fmi2FMUstate;
 use super::variables::GUID;
 
 /// The first 8 bytes of a serialized state.
 pub const MAGIC: [u8; 8] = *b"SMAFMUS\0";
-/// The format version this FMU writes and reads.
-const VERSION: u32 = 5;
 /// The header's length in bytes: magic, version, GUID hash, payload length,
 /// payload checksum (the payload starts here).
 pub const HEADER: usize = 8 + 4 + 8 + 8 + 8;
@@ -90,7 +89,7 @@ pub fn free_all(owner: u64) -> usize {
 
 /// The byte form of a snapshot.
 pub fn serialize(sim: &Simulation) -> Vec<u8> {
-    let payload = serde_json::to_vec(sim).expect("the snapshot is plain data");
+    let payload = serde_json::to_vec(&Snapshot::of(sim)).expect("the snapshot is plain data");
     let mut out = Vec::with_capacity(HEADER + payload.len());
     out.extend_from_slice(&MAGIC);
     out.extend_from_slice(&VERSION.to_le_bytes());
@@ -140,9 +139,13 @@ pub fn deserialize(bytes: &[u8]) -> Outcome<Simulation> {
     if word(bytes, 28) != fnv1a(payload) {
         return fail("checksum mismatch: the bytes are corrupted".into());
     }
-    let sim: Simulation = match serde_json::from_slice(payload) {
-        Ok(sim) => sim,
+    let snapshot: Snapshot = match serde_json::from_slice(payload) {
+        Ok(snapshot) => snapshot,
         Err(e) => return fail(format!("undecodable payload: {e}")),
+    };
+    let sim = match snapshot.restore() {
+        Ok(sim) => sim,
+        Err(why) => return fail(why),
     };
     if !consistent(&sim) {
         return fail("inconsistent snapshot".into());

@@ -6,11 +6,12 @@
 //! (its children `cosim` and `model_exchange`),
 //! `simulation` the model part an FMU state saves, [`variables`] the
 //! variable table generated from `modelDescription/variables.toml` and its
-//! binding to `settings` and the model, [`fmu_state`] saving and
-//! serializing states, `registry` the live instances and states behind the
+//! binding to `settings` and the model, [`snapshot`] the declared content
+//! of a serialized state, [`fmu_state`] saving and serializing states, `registry` the live instances and states behind the
 //! importer's handles (`pin` keeps the library loaded while it has any).
 //!
-//! Imports go one way (tests/module_imports.rs checks it): types, small ->
+//! Imports go one way inside it (below it the model and solver crates,
+//! which cannot import it back): types, small ->
 //! machine, outcome, registry -> settings -> variables -> simulation ->
 //! fmu_state, logger -> instance (-> its child cosim) -> ffi.
 
@@ -28,6 +29,7 @@ mod registry;
 mod settings;
 mod simulation;
 mod small;
+pub mod snapshot;
 pub mod types;
 pub mod variables;
 

@@ -2,8 +2,8 @@
 //! parameters and the FMU's own (tolerance, validity limits). Plain data,
 //! below the variable table that binds each parameter to a field here.
 
-use crate::physics::Parameters;
 use serde::{Deserialize, Serialize};
+use sma_model::Parameters;
 
 /// The values a master may set before initialization.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -7,12 +7,12 @@ use super::outcome::{Failure, Outcome};
 use super::settings::{LimitAction, Settings};
 use super::small::Small;
 use super::variables::{binding, Binding, Input, Var, STATES};
-use crate::float::positive_finite;
-use crate::physics::actuator::exchange::{INDICATORS, STATES as NX};
-use crate::physics::limits::{self, Limit, LimitSet};
-use crate::physics::{Actuator, Branch, EnergyBalance, Inputs, Outputs, Parameters};
-use crate::solver::SolverConfig;
+use radau5::float::positive_finite;
+use radau5::SolverConfig;
 use serde::{Deserialize, Serialize};
+use sma_model::actuator::exchange::{INDICATORS, STATES as NX};
+use sma_model::limits::{self, Limit, LimitSet};
+use sma_model::{Actuator, Branch, EnergyBalance, Inputs, Outputs, Parameters};
 use std::borrow::Cow;
 use std::cmp::Ordering;
 
@@ -29,8 +29,9 @@ pub const MAX_INPUT_RATE: f64 = 1e12;
 /// is used, so rounding in the master's time cannot make the FMU drift).
 const TIME_MATCH: f64 = 1e-12;
 
-/// Everything needed to continue a simulation bit-identically.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// Everything needed to continue a simulation bit-identically (an FMU
+/// state in memory is a copy; its byte form is a `snapshot::Snapshot`).
+#[derive(Clone, Debug, PartialEq)]
 pub struct Simulation {
     pub mode: Mode,
     pub settings: Settings,
@@ -53,8 +54,7 @@ pub struct Simulation {
     /// A step was discarded at a limit (`limit_action` = discard): no
     /// smaller step cures that, so fmi2Terminated answers true.
     pub terminated: bool,
-    /// Model Exchange instances only (left out of a Co-Simulation state).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Model Exchange instances only.
     pub exchange: Option<Exchange>,
 }
 
@@ -540,7 +540,7 @@ impl Simulation {
             atol: s.relative_tolerance,
             ..SolverConfig::default()
         };
-        let fail = |e: crate::physics::ModelError| Failure::error(e.to_string());
+        let fail = |e: sma_model::ModelError| Failure::error(e.to_string());
         let mut a = Actuator::new(params, config).map_err(fail)?;
         a.set_input_track(self.inputs, self.rates).map_err(fail)?;
         let sigma = a.outputs().stress;

@@ -5,7 +5,7 @@
 //! TOML without saying what it is bound to does not compile.
 
 use super::settings::Settings;
-use crate::physics::{InputSensitivities, Inputs, OutputRates, Outputs};
+use sma_model::{InputSensitivities, Inputs, OutputRates, Outputs};
 
 /// One row of the interface, as in modelDescription.xml.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -91,7 +91,7 @@ pub(crate) enum Binding {
     /// The Integer parameter `limit_action` (1 warn, 2 discard).
     LimitAction,
     /// A Real local, from the outputs or the energy account.
-    Local(fn(&Outputs, &crate::physics::EnergyBalance) -> f64),
+    Local(fn(&Outputs, &sma_model::EnergyBalance) -> f64),
     /// A Real parameter.
     Parameter(fn(&mut Settings) -> &mut f64),
     /// A state derivative: its row of the state vector (Model Exchange).
@@ -217,8 +217,8 @@ impl Var {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::params::LEVEL_NAMES;
-    use crate::physics::Parameters;
+    use sma_model::params::LEVEL_NAMES;
+    use sma_model::Parameters;
 
     #[test]
     fn table_and_enum_agree() {

@@ -76,7 +76,7 @@ typedef fmi2Status (*DoStep)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
 enum { VR_VOLTAGE = 1, VR_FORCE = 10, VR_STROKE = 11, VR_TEMPERATURE = 12, VR_STRESS = 13,
        VR_MARTENSITE = 15 };
 
-/* The paper's protocol (src/protocol.rs, Protocol::default). */
+/* The paper's protocol (crates/sma-model/src/protocol.rs, Protocol::default). */
 #define VOLTAGE 7.0
 #define ON_TIME 10.0
 #define PERIOD 25.0

@@ -5,7 +5,7 @@ stress a function of the state, so a cold, unpowered actuator comes back to
 the same stroke after every cycle, however many. Eq (2) as the paper prints
 it (constitutive_law = 2, paper_rate) does not: its cold state creeps
 contracted with every cycle. Both are pinned here as fmpy's FMU2Slave sees
-them (tests/model_life.rs pins the same figures natively).
+them (crates/sma-model/tests/model/life.rs pins the same figures natively).
 
 The loops call FMU2Slave's fmi2SetReal / fmi2DoStep with prebuilt ctypes
 arrays: a year of 60 s steps is 525,600 steps, 3.5 to 6 s this way.

@@ -14,7 +14,7 @@ from fmpy.validation import validate_fmu
 
 import driver
 
-#: The figures of each cycle, as src/protocol.rs computes them.
+#: The figures of each cycle, as crates/sma-model/src/protocol.rs computes them.
 FIGURES = {
     "peak force [N]": ("muscle_force", np.max, 1.0),
     "peak temperature [K]": ("wire_temperature", np.max, 1.0),

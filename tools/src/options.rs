@@ -2,7 +2,7 @@
 //! refused with the option, the rule and the value it broke, before any
 //! model code sees it (the model's own checks know no option names).
 
-use sma_actuator::float::positive_finite;
+use radau5::float::positive_finite;
 use std::fmt::Display;
 
 /// `value` must be finite.

@@ -12,10 +12,10 @@
 //! 150 N, then checks that both peak temperatures still round to the
 //! paper's and what the other three figures do. No default is changed.
 
-use sma_actuator::physics::params::ConstitutiveLaw;
-use sma_actuator::physics::{Actuator, Parameters, KELVIN_OFFSET};
-use sma_actuator::protocol::{self, CycleFigures, Protocol, Summary};
 use sma_actuator_tools::studies::evaluate::solver_config;
+use sma_model::params::ConstitutiveLaw;
+use sma_model::protocol::{self, CycleFigures, Protocol, Summary};
+use sma_model::{Actuator, Parameters, KELVIN_OFFSET};
 
 fn cycles(p: &Parameters) -> Vec<CycleFigures> {
     let protocol = Protocol::default();

@@ -3,15 +3,15 @@
 //! either form of the constitutive law), and `--constitutive-law` reaches
 //! every level.
 
-use sma_actuator::physics::params::ConstitutiveLaw;
-use sma_actuator::physics::Parameters;
-use sma_actuator::protocol::Protocol;
 use sma_actuator_tools::studies::hierarchy::run_study;
 use sma_actuator_tools::studies::hierarchy_command::check_constraints;
 use sma_actuator_tools::studies::hierarchy_fit_command::FitArgs;
 use sma_actuator_tools::studies::{
     evaluate, run_hierarchy_command, HierarchyArgs, HierarchyStudy, LawOption,
 };
+use sma_model::params::ConstitutiveLaw;
+use sma_model::protocol::Protocol;
+use sma_model::Parameters;
 
 const RTOL: f64 = 1e-8;
 

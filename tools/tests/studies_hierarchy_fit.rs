@@ -5,15 +5,15 @@
 //! both of the paper's ratios within their printed precision) holds under
 //! either law, with each law's figures pinned.
 
-use sma_actuator::physics::params::ConstitutiveLaw;
-use sma_actuator::physics::Parameters;
-use sma_actuator::protocol::Protocol;
 use sma_actuator_tools::studies::hierarchy_fit::{
     candidate, candidates, distance, fit, force_ratio_uncertainty, stroke_ratio_uncertainty,
     tables, FitSpace, PAPER_FORCE_RATIO, PAPER_STROKE_RATIO,
 };
 use sma_actuator_tools::studies::hierarchy_fit_command::{fit_sets, FitArgs};
 use sma_actuator_tools::studies::{evaluate, HierarchyStudy, LawOption};
+use sma_model::params::ConstitutiveLaw;
+use sma_model::protocol::Protocol;
+use sma_model::Parameters;
 
 const RTOL: f64 = 1e-6;
 const DEG: f64 = std::f64::consts::PI / 180.0;

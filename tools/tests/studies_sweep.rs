@@ -2,13 +2,13 @@
 //! count, failures counted and not dropped, V_in's correlation positive,
 //! and `--constitutive-law` reaching every sample.
 
-use sma_actuator::physics::params::ConstitutiveLaw;
-use sma_actuator::physics::Parameters;
-use sma_actuator::protocol::Protocol;
 use sma_actuator_tools::studies::sweep::{correlations, run_sweep, setup, SweepConfig, FACTORS};
 use sma_actuator_tools::studies::{
     evaluate, run_sweep_command, LawOption, Status, SweepArgs, OVERHEAT_LIMIT,
 };
+use sma_model::params::ConstitutiveLaw;
+use sma_model::protocol::Protocol;
+use sma_model::Parameters;
 
 const LAWS: [ConstitutiveLaw; 2] = [ConstitutiveLaw::Integrated, ConstitutiveLaw::PaperRate];
 

@@ -2,12 +2,12 @@
 //! the spring preload K_x x0 stays at Table 1's 49.64 N; and the README's
 //! headline on ρ(K_x), with each constitutive law's figures pinned.
 
-use sma_actuator::physics::params::ConstitutiveLaw;
-use sma_actuator::physics::Parameters;
 use sma_actuator_tools::studies::evaluate;
 use sma_actuator_tools::studies::sweep::{
     correlations_over, design_points, run_sweep, setup, Sample, SweepConfig, FACTORS,
 };
+use sma_model::params::ConstitutiveLaw;
+use sma_model::Parameters;
 
 const LAWS: [ConstitutiveLaw; 2] = [ConstitutiveLaw::Integrated, ConstitutiveLaw::PaperRate];
 
@@ -97,7 +97,7 @@ fn with_the_preload_held_the_spring_stiffness_barely_moves_the_force() {
             if hold {
                 sma_actuator_tools::studies::sweep::hold_preload(&mut p);
             }
-            let protocol = sma_actuator::protocol::Protocol {
+            let protocol = sma_model::protocol::Protocol {
                 output_step: 0.1,
                 ..Default::default()
             };

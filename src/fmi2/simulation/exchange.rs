@@ -45,12 +45,12 @@ use crate::fmi2::machine::Mode;
 use crate::fmi2::outcome::{Failure, Outcome};
 use crate::fmi2::settings::LimitAction;
 use crate::fmi2::variables::NUMBER_OF_EVENT_INDICATORS;
-use crate::physics::actuator::exchange::{
+use sma_model::actuator::exchange::{
     Crossing, INDICATORS, KINETIC_INDICATORS, LIMIT_INDICATORS, NOMINALS, STATES,
 };
-use crate::physics::kinetics::Switching;
-use crate::physics::limits::{self, LimitSet};
-use crate::physics::{Actuator, Branch, Inputs};
+use sma_model::kinetics::Switching;
+use sma_model::limits::{self, LimitSet};
+use sma_model::{Actuator, Branch, Inputs};
 
 // numberOfEventIndicators in modelDescription.xml (from variables.toml) is
 // the physics' count.
@@ -493,10 +493,12 @@ mod tests {
         let mut sim = event_mode();
         ramp_beyond_equilibrium(&mut sim);
         // The model moved to t = 1 s unchecked, as if it had got there.
-        let mut v = serde_json::to_value(&sim).unwrap();
+        let snapshot = crate::fmi2::snapshot::Snapshot::of(&sim);
+        let mut v = serde_json::to_value(&snapshot).unwrap();
         v["actuator"]["time"] = 1.0.into();
         v["time"] = 1.0.into();
-        let mut sim: Simulation = serde_json::from_value(v).unwrap();
+        let snapshot: crate::fmi2::snapshot::Snapshot = serde_json::from_value(v).unwrap();
+        let mut sim = snapshot.restore().unwrap();
         sim.inputs = sim.live().inputs();
         sim.exchange_mut().pending = Some(0);
         let branch = sim.live().branch();

@@ -8,8 +8,8 @@
 use super::Simulation;
 use crate::fmi2::outcome::{Failure, Outcome};
 use crate::fmi2::variables::{binding, Binding, Input, Var, STATES};
-use crate::physics::actuator::exchange::NOMINALS;
-use crate::physics::{Inputs, Outputs};
+use sma_model::actuator::exchange::NOMINALS;
+use sma_model::{Inputs, Outputs};
 
 /// A known: a continuous state (its row) or an input.
 #[derive(Clone, Copy)]
@@ -67,7 +67,7 @@ impl Simulation {
     /// The model at the known moved by ±h; returns both and h.
     fn perturb(
         &self,
-        a: &crate::physics::Actuator,
+        a: &sma_model::Actuator,
         x: [f64; 4],
         k: Known,
     ) -> Outcome<(Evaluated, Evaluated, f64)> {

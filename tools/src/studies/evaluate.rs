@@ -4,10 +4,10 @@
 //! (physics::limits, the guard the FMU and the CLI use: the wire below
 //! `max_wire_temperature`, its stress below `yield_stress`).
 
-use sma_actuator::physics::limits::{self, Limit, LimitSet};
-use sma_actuator::physics::{Actuator, ModelError, Parameters, KELVIN_OFFSET};
-use sma_actuator::protocol::{self, Protocol, Summary};
-use sma_actuator::solver::SolverConfig;
+use radau5::SolverConfig;
+use sma_model::limits::{self, Limit, LimitSet};
+use sma_model::protocol::{self, Protocol, Summary};
+use sma_model::{Actuator, ModelError, Parameters, KELVIN_OFFSET};
 
 /// The wire temperature above which a sample counts as overheated (K):
 /// 200 °C, over a hundred kelvin past A_f (87.5 °C), Table 1's

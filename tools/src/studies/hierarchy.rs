@@ -15,16 +15,16 @@
 //! keeps Table 1's level 1 (n_1 = 12 at 40°) and makes every upper level a
 //! bipennate pair (n_k = 2 at 40°) whose branch is as long as the level
 //! below projects on its line of action (l_k = l_{k−1} cos α_{k−1}, as
-//! [`sma_actuator::physics::params::Level::default_for`]). Every choice is an
+//! [`sma_model::params::Level::default_for`]). Every choice is an
 //! option of `sma-actuator hierarchy`.
 //!
 //! The peaks are maxima over both cycles of the paper's protocol; the
 //! second cycle starts warm and peaks higher than the first.
 
 use super::evaluate::{evaluate, Evaluation};
-use sma_actuator::physics::params::{Level, MAX_LEVELS};
-use sma_actuator::physics::Parameters;
-use sma_actuator::protocol::Protocol;
+use sma_model::params::{Level, MAX_LEVELS};
+use sma_model::protocol::Protocol;
+use sma_model::Parameters;
 use std::f64::consts::PI;
 
 /// The paper's N = 1 figures: peak force (N) and stroke (m).

@@ -9,9 +9,9 @@ use super::law::{describe, LawOption};
 use super::plots::{levels_plot, LevelCurve};
 use crate::options;
 use plotters::chart::SeriesLabelPosition;
-use sma_actuator::physics::params::{ConstitutiveLaw, MAX_LEVELS};
-use sma_actuator::physics::KELVIN_OFFSET;
-use sma_actuator::protocol::Protocol;
+use sma_model::params::{ConstitutiveLaw, MAX_LEVELS};
+use sma_model::protocol::Protocol;
+use sma_model::KELVIN_OFFSET;
 use std::path::PathBuf;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;

@@ -26,8 +26,8 @@
 use super::evaluate::{evaluate, Evaluation};
 use super::hierarchy::{HierarchyStudy, PAPER_N1, PAPER_N5};
 use rayon::prelude::*;
-use sma_actuator::physics::params::MAX_LEVELS;
-use sma_actuator::protocol::Protocol;
+use sma_model::params::MAX_LEVELS;
+use sma_model::protocol::Protocol;
 
 /// Upper levels of the actuator: levels 2..=5.
 pub const UPPER: usize = MAX_LEVELS - 1;

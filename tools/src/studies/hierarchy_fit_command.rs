@@ -13,9 +13,9 @@ use super::hierarchy_fit::{
     PAPER_FORCE_RATIO, PAPER_STROKE_RATIO,
 };
 use super::law::describe;
-use sma_actuator::physics::params::{ConstitutiveLaw, PRESETS};
-use sma_actuator::physics::Parameters;
-use sma_actuator::protocol::Protocol;
+use sma_model::params::{ConstitutiveLaw, PRESETS};
+use sma_model::protocol::Protocol;
+use sma_model::Parameters;
 use std::path::PathBuf;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;

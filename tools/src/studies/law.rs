@@ -2,7 +2,7 @@
 //! constitutive law every parameter set of a study runs (the model's fixed
 //! Integer parameter `constitutive_law`).
 
-use sma_actuator::physics::params::ConstitutiveLaw;
+use sma_model::params::ConstitutiveLaw;
 
 /// The option's values, as `sma-actuator simulate --param constitutive_law=1|2`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]

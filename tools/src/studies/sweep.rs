@@ -7,9 +7,9 @@ use super::correlation::spearman;
 use super::evaluate::{evaluate, Evaluation};
 use super::sampling::{unit_points, Design};
 use rayon::prelude::*;
-use sma_actuator::physics::params::ConstitutiveLaw;
-use sma_actuator::physics::Parameters;
-use sma_actuator::protocol::Protocol;
+use sma_model::params::ConstitutiveLaw;
+use sma_model::protocol::Protocol;
+use sma_model::Parameters;
 use std::f64::consts::PI;
 
 /// How many parameters the sweep varies.

@@ -13,7 +13,7 @@ use super::sweep::{
 };
 use crate::options;
 use indicatif::{ProgressBar, ProgressStyle};
-use sma_actuator::physics::KELVIN_OFFSET;
+use sma_model::KELVIN_OFFSET;
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -183,7 +183,7 @@ fn print_header(config: &SweepConfig, samples: &[SweepSample], wall: f64) {
          the correlations)",
         counts.join(", "),
         super::OVERHEAT_LIMIT - KELVIN_OFFSET,
-        sma_actuator::physics::Parameters::table1().yield_stress / 1e6
+        sma_model::Parameters::table1().yield_stress / 1e6
     );
 }
 

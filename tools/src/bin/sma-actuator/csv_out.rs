@@ -4,8 +4,8 @@
 //! `time` and every name is a plain identifier: the unit goes into the name
 //! (`stress_MPa`), never into brackets or spaces.
 
-use sma_actuator::physics::KELVIN_OFFSET;
-use sma_actuator::protocol::Sample;
+use sma_model::protocol::Sample;
+use sma_model::KELVIN_OFFSET;
 use std::io::{self, Write};
 
 /// A column: its header name and how to read it off a sample (display units).

@@ -14,10 +14,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use run::Row;
 use schedule::{check_daily, clock, human, parse_clock, parse_duration, when, Schedule};
-use sma_actuator::physics::limits::Limit;
-use sma_actuator::physics::params::ConstitutiveLaw;
-use sma_actuator::physics::{Parameters, KELVIN_OFFSET};
 use sma_actuator_tools::options;
+use sma_model::limits::Limit;
+use sma_model::params::ConstitutiveLaw;
+use sma_model::{Parameters, KELVIN_OFFSET};
 use std::error::Error;
 use std::io::IsTerminal;
 

@@ -7,8 +7,8 @@ use crate::plant::{Plant, Res};
 use fmi2_importer::{self as importer, Instance, Options, Status};
 use sma_actuator::fmi2::variables::VARIABLES;
 use sma_actuator::fmi2::GUID;
-use sma_actuator::physics::{Outputs, Parameters};
 use sma_actuator_tools::package;
+use sma_model::{Outputs, Parameters};
 use std::path::{Path, PathBuf};
 
 /// The outputs read after every step, in the order of [`Outputs`]' fields.

@@ -2,9 +2,9 @@
 //! same guard the FMU uses) checked at every communication point of a run.
 
 use clap::ValueEnum;
-use sma_actuator::physics::limits::{self, LimitSet};
-use sma_actuator::physics::Parameters;
-use sma_actuator::protocol::Sample;
+use sma_model::limits::{self, LimitSet};
+use sma_model::protocol::Sample;
+use sma_model::Parameters;
 
 /// What a run does at a validity limit, as the FMU's `limit_action`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

@@ -1,8 +1,8 @@
 //! The six curves of a run, as the plot's panels (the paper's Fig. 4/5 set).
 
 use crate::plot::{Panel, Series};
-use sma_actuator::physics::KELVIN_OFFSET;
-use sma_actuator::protocol::Sample;
+use sma_model::protocol::Sample;
+use sma_model::KELVIN_OFFSET;
 
 /// A curve over time, in display units.
 fn curve(samples: &[Sample], name: &'static str, f: fn(&Sample) -> f64) -> Series {

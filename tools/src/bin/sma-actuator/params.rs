@@ -1,8 +1,8 @@
 //! The parameter set of a run: a preset, then a file, then `--param`
 //! overrides, in that order, validated at the end.
 
-use sma_actuator::physics::params::{ParameterSpec, PARAMETERS, PRESETS};
-use sma_actuator::physics::Parameters;
+use sma_model::params::{ParameterSpec, PARAMETERS, PRESETS};
+use sma_model::Parameters;
 use std::error::Error;
 use std::path::Path;
 

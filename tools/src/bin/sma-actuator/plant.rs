@@ -2,9 +2,9 @@
 //! stepped by one loop so that both see exactly the same calls.
 
 use crate::guard::Guard;
-use sma_actuator::physics::{Actuator, Inputs, Outputs, Parameters};
-use sma_actuator::protocol::{Protocol, Sample};
-use sma_actuator::solver::SolverConfig;
+use radau5::SolverConfig;
+use sma_model::protocol::{Protocol, Sample};
+use sma_model::{Actuator, Inputs, Outputs, Parameters};
 use std::error::Error;
 
 /// Result type of the plants.

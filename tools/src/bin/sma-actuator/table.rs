@@ -4,8 +4,8 @@
 //! is, and parsed back by a test (every row is `| a | b | c | … | e |`): one
 //! model column per run (per form of the constitutive law), then the paper's.
 
-use sma_actuator::physics::KELVIN_OFFSET;
-use sma_actuator::protocol::{CycleFigures, Protocol};
+use sma_model::protocol::{CycleFigures, Protocol};
+use sma_model::KELVIN_OFFSET;
 
 /// Shown where the paper gives no figure.
 pub const NONE: &str = "—";

@@ -11,8 +11,8 @@
 //! sits cold then cost a few hundred samples, not 3e5.
 
 use super::schedule::Schedule;
-use sma_actuator::physics::limits::{self, Limit};
-use sma_actuator::physics::{Actuator, Inputs, Parameters};
+use sma_model::limits::{self, Limit};
+use sma_model::{Actuator, Inputs, Parameters};
 
 /// The sampling grid (s).
 pub const STEP: f64 = 0.1;
