@@ -1,6 +1,7 @@
 //! The FMU's side of the interface (`sma-codegen` reads
 //! `modelDescription/variables.toml` and checks it): writes into OUT_DIR
-//! - `variables.rs`: the Rust variable table (included by src/fmi2/variables.rs),
+//! - `variables.rs`: the Rust variable table and `binding.rs`: what each
+//!   variable is in the model (both included by src/fmi2/variables.rs),
 //! - `modelDescription.xml`: generated with quick-xml,
 //!
 //! both carrying the same GUID, a hash of the parsed interface. The model's
@@ -20,6 +21,8 @@ fn main() {
     sma_codegen::write(&out.join("modelDescription.xml"), &xml);
     let table = sma_codegen::rust::variable_table(&interface, &guid);
     sma_codegen::write(&out.join("variables.rs"), &table);
+    let binding = sma_codegen::binding::binding_table(&interface);
+    sma_codegen::write(&out.join("binding.rs"), &binding);
     keep_loaded_on_linux();
 }
 

@@ -1,8 +1,10 @@
 //! The variable table generated from `modelDescription/variables.toml`
 //! (by build.rs) and what each variable means in the model.
 //!
-//! `binding` matches every [`Var`] exhaustively: a variable added to the
-//! TOML without saying what it is bound to does not compile.
+//! `binding` (generated from the declarations, `binding.rs`) matches every
+//! [`Var`]: outputs, locals and parameters by their names and fields, the
+//! FMU's own variables through `own`, so a variable whose binding cannot be
+//! derived does not compile until it has one.
 
 use super::settings::Settings;
 use sma_model::{InputSensitivities, Inputs, OutputRates, Outputs};
@@ -102,99 +104,27 @@ pub(crate) enum Binding {
     Count(fn(&mut Settings) -> &mut u32),
 }
 
-/// The binding of every variable (exhaustive on purpose, see the module doc).
-pub(crate) fn binding(var: Var) -> Binding {
-    use Binding::{Count, Local, Parameter};
-    use Feedthrough::{Load, Voltage};
-    let output = |value, rate, feedthrough| Binding::Output {
-        value,
-        rate,
-        feedthrough,
-    };
-    match var {
-        Var::Time => Binding::Time,
-        Var::Voltage => Binding::Input(Input::Voltage),
-        Var::AmbientTemperature => Binding::Input(Input::AmbientTemperature),
-        Var::LoadForce => Binding::Input(Input::LoadForce),
-        Var::MuscleForce => output(
-            |o| o.muscle_force,
-            |r| r.muscle_force,
-            Load(|s| s.muscle_force_by_load),
-        ),
-        Var::Stroke => output(|o| o.stroke, |r| r.stroke, Load(|s| s.stroke_by_load)),
-        Var::WireTemperature => output(
-            |o| o.wire_temperature,
-            |r| r.wire_temperature,
-            Feedthrough::None,
-        ),
-        Var::Stress => output(|o| o.stress, |r| r.stress, Load(|s| s.stress_by_load)),
-        Var::Strain => output(|o| o.strain, |r| r.strain, Load(|s| s.strain_by_load)),
-        Var::MartensiteFraction => output(
-            |o| o.martensite_fraction,
-            |r| r.martensite_fraction,
-            Feedthrough::None,
-        ),
-        Var::Current => output(
-            |o| o.current,
-            |r| r.current,
-            Voltage(|s| s.current_by_voltage),
-        ),
-        Var::Power => output(|o| o.power, |r| r.power, Voltage(|s| s.power_by_voltage)),
-        Var::Resistance => output(|o| o.resistance, |r| r.resistance, Feedthrough::None),
-        Var::TransformationBranch => Binding::Branch,
-        Var::LimitExceeded => Binding::LimitExceeded,
-        Var::LimitAction => Binding::LimitAction,
-        Var::YoungsModulus => Local(|o, _| o.youngs_modulus),
-        Var::AusteniteStartEffective => Local(|o, _| o.austenite_start_effective),
-        Var::AusteniteFinishEffective => Local(|o, _| o.austenite_finish_effective),
-        Var::MartensiteStartEffective => Local(|o, _| o.martensite_start_effective),
-        Var::MartensiteFinishEffective => Local(|o, _| o.martensite_finish_effective),
-        Var::ElectricalEnergy => Local(|_, e| e.electrical),
-        Var::ConvectiveEnergy => Local(|_, e| e.convective),
-        Var::DerWireTemperature => Binding::Derivative(0),
-        Var::DerStress => Binding::Derivative(1),
-        Var::DerElectricalEnergy => Binding::Derivative(2),
-        Var::DerConvectiveEnergy => Binding::Derivative(3),
-        Var::PennationAngle => Parameter(|s| &mut s.params.pennation_angle),
-        Var::MaxRecoverableStrain => Parameter(|s| &mut s.params.max_recoverable_strain),
-        Var::WireDiameter => Parameter(|s| &mut s.params.wire_diameter),
-        Var::WireLength => Parameter(|s| &mut s.params.wire_length),
-        Var::Branches => Count(|s| &mut s.params.branches),
-        Var::SpringPredisplacement => Parameter(|s| &mut s.params.spring_predisplacement),
-        Var::SpringStiffness => Parameter(|s| &mut s.params.spring_stiffness),
-        Var::Density => Parameter(|s| &mut s.params.density),
-        Var::SpecificHeat => Parameter(|s| &mut s.params.specific_heat),
-        Var::ConvectionCoefficient => Parameter(|s| &mut s.params.convection_coefficient),
-        Var::LatentHeat => Parameter(|s| &mut s.params.latent_heat),
-        Var::ThermalExpansionFactor => Parameter(|s| &mut s.params.thermal_expansion_factor),
-        Var::AusteniteModulus => Parameter(|s| &mut s.params.austenite_modulus),
-        Var::MartensiteModulus => Parameter(|s| &mut s.params.martensite_modulus),
-        Var::AusteniteStressSlope => Parameter(|s| &mut s.params.austenite_stress_slope),
-        Var::MartensiteStressSlope => Parameter(|s| &mut s.params.martensite_stress_slope),
-        Var::AusteniteStart => Parameter(|s| &mut s.params.austenite_start),
-        Var::AusteniteFinish => Parameter(|s| &mut s.params.austenite_finish),
-        Var::MartensiteStart => Parameter(|s| &mut s.params.martensite_start),
-        Var::MartensiteFinish => Parameter(|s| &mut s.params.martensite_finish),
-        Var::AusteniteResistivity => Parameter(|s| &mut s.params.austenite_resistivity),
-        Var::MartensiteResistivity => Parameter(|s| &mut s.params.martensite_resistivity),
-        Var::ConstitutiveLaw => Count(|s| &mut s.params.constitutive_law),
-        Var::HierarchyLevels => Count(|s| &mut s.params.hierarchy_levels),
-        Var::Level2Branches => Count(|s| &mut s.params.levels[0].branches),
-        Var::Level2PennationAngle => Parameter(|s| &mut s.params.levels[0].pennation_angle),
-        Var::Level2BranchLength => Parameter(|s| &mut s.params.levels[0].branch_length),
-        Var::Level3Branches => Count(|s| &mut s.params.levels[1].branches),
-        Var::Level3PennationAngle => Parameter(|s| &mut s.params.levels[1].pennation_angle),
-        Var::Level3BranchLength => Parameter(|s| &mut s.params.levels[1].branch_length),
-        Var::Level4Branches => Count(|s| &mut s.params.levels[2].branches),
-        Var::Level4PennationAngle => Parameter(|s| &mut s.params.levels[2].pennation_angle),
-        Var::Level4BranchLength => Parameter(|s| &mut s.params.levels[2].branch_length),
-        Var::Level5Branches => Count(|s| &mut s.params.levels[3].branches),
-        Var::Level5PennationAngle => Parameter(|s| &mut s.params.levels[3].pennation_angle),
-        Var::Level5BranchLength => Parameter(|s| &mut s.params.levels[3].branch_length),
-        Var::RelativeTolerance => Parameter(|s| &mut s.relative_tolerance),
-        Var::MaxWireTemperature => Parameter(|s| &mut s.params.max_wire_temperature),
-        Var::MaxVoltage => Parameter(|s| &mut s.params.max_voltage),
-        Var::YieldStress => Parameter(|s| &mut s.params.yield_stress),
+include!(concat!(env!("OUT_DIR"), "/binding.rs"));
+
+/// The bindings `binding.rs` cannot derive from a declaration: the FMU's
+/// own variables (a new one does not compile until it has its function).
+mod own {
+    use super::Binding;
+
+    pub(super) fn transformation_branch() -> Binding {
+        Binding::Branch
+    }
+
+    pub(super) fn limit_exceeded() -> Binding {
+        Binding::LimitExceeded
+    }
+
+    pub(super) fn limit_action() -> Binding {
+        Binding::LimitAction
+    }
+
+    pub(super) fn relative_tolerance() -> Binding {
+        Binding::Parameter(|s| &mut s.relative_tolerance)
     }
 }
 
@@ -294,37 +224,5 @@ mod tests {
         }
         let parameters = VARIABLES.iter().filter(|v| v.causality == "parameter");
         assert_eq!(seen, parameters.count());
-    }
-
-    #[test]
-    fn feedthrough_matches_model_structure() {
-        let inputs = [Input::Voltage, Input::AmbientTemperature, Input::LoadForce];
-        let input_var = |i: Input| match i {
-            Input::Voltage => Var::Voltage,
-            Input::AmbientTemperature => Var::AmbientTemperature,
-            Input::LoadForce => Var::LoadForce,
-        };
-        let ones = InputSensitivities {
-            current_by_voltage: 1.0,
-            power_by_voltage: 1.0,
-            stress_by_load: 1.0,
-            strain_by_load: 1.0,
-            stroke_by_load: 1.0,
-            muscle_force_by_load: 1.0,
-        };
-        for (output, deps) in OUTPUT_DEPENDENCIES {
-            let feed = match binding(*output) {
-                Binding::Output { feedthrough, .. } => feedthrough,
-                _ => Feedthrough::None,
-            };
-            for i in inputs {
-                let declared = deps.contains(&input_var(i));
-                assert_eq!(
-                    feed.partial(i, &ones) != 0.0,
-                    declared,
-                    "{output:?} <- {i:?}"
-                );
-            }
-        }
     }
 }

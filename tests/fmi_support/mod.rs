@@ -125,18 +125,8 @@ pub fn assert_last(i: &Instance, status: Status, parts: &[&str]) {
     }
 }
 
-/// The outputs of the paper's figures, by value reference.
-pub const OUTPUTS: [u32; 9] = [
-    vr::MUSCLE_FORCE,
-    vr::STROKE,
-    vr::WIRE_TEMPERATURE,
-    vr::STRESS,
-    vr::STRAIN,
-    vr::MARTENSITE_FRACTION,
-    vr::CURRENT,
-    vr::POWER,
-    vr::RESISTANCE,
-];
+/// Every Real output, by value reference (generated: a new output is in it).
+pub use sma_actuator::fmi2::variables::REAL_OUTPUTS as OUTPUTS;
 
 /// Steps `i` from `t0` by `h` `n` times at `volts`; returns the outputs
 /// after each step (as bits, for exact comparisons).

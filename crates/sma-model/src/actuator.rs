@@ -70,67 +70,7 @@ impl From<ParameterError> for ModelError {
     }
 }
 
-/// The outputs at one instant, in SI units.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Outputs {
-    /// F_m, eq (8) (N).
-    pub muscle_force: f64,
-    /// Δx, positive in contraction (m).
-    pub stroke: f64,
-    /// T (K).
-    pub wire_temperature: f64,
-    /// σ (Pa).
-    pub stress: f64,
-    /// ε of eq (11), positive in contraction (1).
-    pub strain: f64,
-    /// ξ (1).
-    pub martensite_fraction: f64,
-    /// V/R (A).
-    pub current: f64,
-    /// V²/R (W).
-    pub power: f64,
-    /// R (Ω).
-    pub resistance: f64,
-    /// E(ξ) (Pa).
-    pub youngs_modulus: f64,
-    /// Stress-modified A_s', A_f', M_s', M_f' (K).
-    pub austenite_start_effective: f64,
-    pub austenite_finish_effective: f64,
-    pub martensite_start_effective: f64,
-    pub martensite_finish_effective: f64,
-}
-
-/// Time derivatives of the continuous outputs (for FMI output derivatives).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct OutputRates {
-    pub muscle_force: f64,
-    pub stroke: f64,
-    pub wire_temperature: f64,
-    pub stress: f64,
-    pub strain: f64,
-    pub martensite_fraction: f64,
-    pub current: f64,
-    pub power: f64,
-    pub resistance: f64,
-}
-
-/// The non-zero partial derivatives of the outputs with respect to the
-/// inputs; every other pair (including all of `ambient_temperature`) is zero.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct InputSensitivities {
-    /// ∂I/∂V (A/V).
-    pub current_by_voltage: f64,
-    /// ∂P/∂V (W/V).
-    pub power_by_voltage: f64,
-    /// ∂σ/∂F_L (Pa/N).
-    pub stress_by_load: f64,
-    /// ∂ε/∂F_L (1/N).
-    pub strain_by_load: f64,
-    /// ∂Δx/∂F_L (m/N).
-    pub stroke_by_load: f64,
-    /// ∂F_m/∂F_L (1).
-    pub muscle_force_by_load: f64,
-}
+include!(concat!(env!("OUT_DIR"), "/outputs.rs"));
 
 /// The energy account since the start (J): electrical in = convective out +
 /// sensible heat + latent heat.

@@ -6,6 +6,8 @@
 //! table ([`rust`]) and the XML ([`xml`]), both from one parse, so there is
 //! no second reader of the TOML.
 
+pub mod binding;
+pub mod outputs;
 pub mod physics;
 pub mod rust;
 pub mod spec;

@@ -29,6 +29,7 @@ pub fn variable_table(spec: &Interface, guid: &str) -> String {
     var_enum(&mut out, &spec.variables);
     var_impl(&mut out, &spec.variables, n);
     vr_consts(&mut out, &spec.variables);
+    real_outputs(&mut out, &spec.variables);
     table(&mut out, &spec.variables);
     dependencies(&mut out, &spec.variables);
     states(&mut out, spec);
@@ -120,6 +121,23 @@ fn vr_consts(out: &mut String, vars: &[Variable]) {
         );
     }
     out.push_str("}\n\n");
+}
+
+/// The value references of the Real outputs, in declaration order: what
+/// the tests and tools read after a step (a new output is in it).
+fn real_outputs(out: &mut String, vars: &[Variable]) {
+    let vrs: Vec<String> = vars
+        .iter()
+        .filter(|v| v.causality == "output" && v.type_name == "Real")
+        .map(|v| format!("vr::{}", const_case(&v.name)))
+        .collect();
+    let _ = writeln!(
+        out,
+        "/// The value references of the Real outputs, in declaration order.\n\
+         pub const REAL_OUTPUTS: [u32; {}] = [{}];\n",
+        vrs.len(),
+        vrs.join(", ")
+    );
 }
 
 fn opt(s: Option<&str>) -> String {

@@ -170,6 +170,11 @@ pub struct Variable {
     /// `min`, `max`): the items of a mode switch.
     pub min: Option<i64>,
     pub max: Option<i64>,
+    /// A Real output's or local's place in the model, `struct.field`
+    /// (`energy.electrical`); left out: `outputs.<name>`. Not part of the
+    /// FMI interface: neither in the XML nor in the GUID.
+    #[serde(default, skip_serializing)]
+    pub model: Option<String>,
     /// Set for a parameter of the model (`physics::Parameters`). Not part
     /// of the FMI interface: neither in the XML nor in the GUID.
     #[serde(default, skip_serializing)]

@@ -11,24 +11,6 @@ use sma_actuator_tools::package;
 use sma_model::{Outputs, Parameters};
 use std::path::{Path, PathBuf};
 
-/// The outputs read after every step, in the order of [`Outputs`]' fields.
-const OUTPUTS: [&str; 14] = [
-    "muscle_force",
-    "stroke",
-    "wire_temperature",
-    "stress",
-    "strain",
-    "martensite_fraction",
-    "current",
-    "power",
-    "resistance",
-    "youngs_modulus",
-    "austenite_start_effective",
-    "austenite_finish_effective",
-    "martensite_start_effective",
-    "martensite_finish_effective",
-];
-
 /// The value reference of a variable of this interface.
 fn vr(name: &str) -> Res<u32> {
     VARIABLES
@@ -94,7 +76,7 @@ impl Fmu {
             instance,
             time: 0.0,
             voltage_vr: vr("voltage")?,
-            output_vrs: OUTPUTS.iter().map(|n| vr(n)).collect::<Res<_>>()?,
+            output_vrs: Outputs::NAMES.iter().map(|n| vr(n)).collect::<Res<_>>()?,
             source: fmu.to_path_buf(),
             _dir: dir,
         };
@@ -195,22 +177,10 @@ impl Plant for Fmu {
             .instance
             .get_real(&self.output_vrs)
             .map_err(|s| format!("fmi2GetReal returned {s:?}"))?;
-        Ok(Outputs {
-            muscle_force: v[0],
-            stroke: v[1],
-            wire_temperature: v[2],
-            stress: v[3],
-            strain: v[4],
-            martensite_fraction: v[5],
-            current: v[6],
-            power: v[7],
-            resistance: v[8],
-            youngs_modulus: v[9],
-            austenite_start_effective: v[10],
-            austenite_finish_effective: v[11],
-            martensite_start_effective: v[12],
-            martensite_finish_effective: v[13],
-        })
+        let v = v
+            .try_into()
+            .map_err(|_| "fmi2GetReal returned another number of values".to_string())?;
+        Ok(Outputs::from_values(v))
     }
 
     fn describe(&self) -> String {
