@@ -3,8 +3,8 @@
 //! by this one and continue bit-identically, or are refused as
 //! docs/versions.md says.
 //!
-//! `SMA_WRITE_GOLDEN_STATES=1 cargo test --test fmi_golden_state` writes the
-//! files of this build's format (only when the format version goes up).
+//! `SMA_WRITE_GOLDEN_STATES=1 cargo test --test fmi_golden_state` writes this
+//! version's files (`<case>-<version>.state`, `.expected`) for a release.
 
 mod fmi_support;
 
@@ -30,14 +30,6 @@ fn format_of(bytes: &[u8]) -> u32 {
     u32::from_le_bytes(bytes[8..12].try_into().unwrap())
 }
 
-/// The bytes with the GUID hash of this build in the header: the payload
-/// (what the format version covers) as this interface would have written it.
-fn restamped(bytes: &[u8]) -> Vec<u8> {
-    let mut out = bytes.to_vec();
-    out[12..20].copy_from_slice(&fnv1a(GUID.as_bytes()).to_le_bytes());
-    out
-}
-
 fn hex_rows(rows: &[Vec<u64>]) -> String {
     rows.iter()
         .map(|r| {
@@ -47,19 +39,34 @@ fn hex_rows(rows: &[Vec<u64>]) -> String {
         .collect()
 }
 
-/// Restores `bytes` into a fresh instance; refused only for the documented
-/// reason (another interface), in which case the re-stamped bytes are used.
-fn restore(i: &mut Instance, bytes: &[u8]) {
-    let state = match i.deserialize_fmu_state(bytes) {
-        Ok(state) => state,
-        Err(_) => {
-            assert_last(i, Status::Error, &["another interface"]);
-            i.deserialize_fmu_state(&restamped(bytes))
-                .unwrap_or_else(|_| panic!("{:?}", i.messages()))
-        }
-    };
+/// This build's GUID hash, as a state's header carries it.
+fn guid_hash() -> [u8; 8] {
+    fnv1a(GUID.as_bytes()).to_le_bytes()
+}
+
+/// Restores `bytes` into `i` if they are a state of this build's format and
+/// interface, and returns true; otherwise checks that they are refused for
+/// the reason docs/versions.md gives, and returns false.
+fn restore(i: &mut Instance, bytes: &[u8]) -> bool {
+    let ours = format_of(bytes) == FORMAT && bytes[12..20] == guid_hash();
+    let state = i.deserialize_fmu_state(bytes);
+    if !ours {
+        assert!(
+            state.is_err(),
+            "a state of another format or interface is refused"
+        );
+        let why = if format_of(bytes) != FORMAT {
+            "format version"
+        } else {
+            "another interface"
+        };
+        assert_last(i, Status::Error, &[why]);
+        return false;
+    }
+    let state = state.unwrap_or_else(|_| panic!("{:?}", i.messages()));
     assert_eq!(i.set_fmu_state(&state), Status::Ok, "{:?}", i.messages());
     i.free_fmu_state(state);
+    true
 }
 
 /// Co-Simulation, 3 s into the first heating (a transformation under way),
@@ -108,44 +115,71 @@ fn me_at_two_seconds(name: &str) -> Instance<'static> {
     i
 }
 
+/// The golden states of one case (`cs`, `me`): every version's in
+/// tests/golden, each `<case>-<version>.state` with its `.expected`.
+fn goldens(case: &str) -> Vec<(String, Vec<u8>)> {
+    let mut found: Vec<(String, Vec<u8>)> = std::fs::read_dir(golden(""))
+        .unwrap()
+        .filter_map(|e| {
+            let name = e.ok()?.file_name().into_string().ok()?;
+            let stem = name.strip_suffix(".state")?.to_string();
+            stem.starts_with(&format!("{case}-")).then_some(stem)
+        })
+        .map(|stem| {
+            let bytes = std::fs::read(golden(&format!("{stem}.state"))).unwrap();
+            (stem, bytes)
+        })
+        .collect();
+    found.sort();
+    found
+}
+
+/// Writes this build's golden state of `case` (SMA_WRITE_GOLDEN_STATES), or
+/// restores every version's and compares its continuation with what the
+/// build that wrote it computed.
 fn check(
-    name: &str,
+    case: &str,
     save: impl Fn() -> Instance<'static>,
     go_on: fn(&mut Instance) -> Vec<Vec<u64>>,
 ) {
-    let (state, expected) = (
-        golden(&format!("{name}.state")),
-        golden(&format!("{name}.expected")),
-    );
     if writing() {
+        let stem = format!("{case}-{}", env!("CARGO_PKG_VERSION"));
         let mut i = save();
         let saved = i.get_fmu_state().unwrap();
         let bytes = i.serialize_fmu_state(&saved).unwrap();
-        std::fs::write(&state, &bytes).unwrap();
-        std::fs::write(&expected, hex_rows(&go_on(&mut i))).unwrap();
+        std::fs::write(golden(&format!("{stem}.state")), &bytes).unwrap();
+        std::fs::write(
+            golden(&format!("{stem}.expected")),
+            hex_rows(&go_on(&mut i)),
+        )
+        .unwrap();
         return;
     }
-    let bytes = std::fs::read(&state).unwrap();
-    assert!(bytes.len() > HEADER);
-    let mut i = if name.starts_with("me") {
-        me_instance(name)
-    } else {
-        ready(name)
-    };
-    restore(&mut i, &bytes);
-    let got = hex_rows(&go_on(&mut i));
-    assert_eq!(
-        got,
-        std::fs::read_to_string(&expected).unwrap(),
-        "{name}: format {}",
-        format_of(&bytes)
+    let all = goldens(case);
+    assert!(
+        !all.is_empty(),
+        "no golden states of `{case}` in tests/golden"
     );
+    for (stem, bytes) in all {
+        assert!(bytes.len() > HEADER);
+        let mut i = if case == "me" {
+            me_instance(&stem)
+        } else {
+            ready(&stem)
+        };
+        if restore(&mut i, &bytes) {
+            let expected = std::fs::read_to_string(golden(&format!("{stem}.expected"))).unwrap();
+            assert_eq!(hex_rows(&go_on(&mut i)), expected, "{stem}");
+        }
+    }
 }
 
+/// Golden states of this format and interface continue bit-identically;
+/// those of another are refused with the reason.
 #[test]
-fn a_co_simulation_state_of_format_5_continues_bit_identically() {
+fn a_co_simulation_state_continues_bit_identically() {
     check(
-        "cs-format5",
+        "cs",
         || {
             let mut i = ready("golden-cs");
             run(&mut i, 0.0, 0.25, 12, 7.0);
@@ -156,9 +190,9 @@ fn a_co_simulation_state_of_format_5_continues_bit_identically() {
 }
 
 #[test]
-fn a_model_exchange_state_of_format_5_continues_bit_identically() {
+fn a_model_exchange_state_continues_bit_identically() {
     check(
-        "me-format5",
+        "me",
         || me_at_two_seconds("golden-me"),
         me_continuation,
     );
@@ -190,40 +224,47 @@ fn schema(v: &serde_json::Value, path: &str, out: &mut Vec<String>) {
     }
 }
 
+/// The snapshot's fields, less those of the outputs: their names are the
+/// interface's (one per declared output), which the GUID covers.
 fn fields_of(bytes: &[u8]) -> Vec<String> {
     let json: serde_json::Value = serde_json::from_slice(&bytes[HEADER..]).unwrap();
     let mut out = Vec::new();
     schema(&json, "", &mut out);
+    out.retain(|path| !path.contains("/outputs/"));
     out
 }
 
 /// The format version is the snapshot's, not the solver's or the model's:
-/// the state this build writes at the golden state's instant has exactly the
-/// fields (names, nesting, order) of the golden state of its format. A field
-/// a layer keeps for itself is not written; a field added to a checkpoint
-/// fails here until the format version goes up (and new golden states are
-/// written).
+/// the state this build writes at the golden states' instant has exactly
+/// the fields (names, nesting, order) of every golden state of its format.
+/// A field a layer keeps for itself is not written; a field added to a
+/// checkpoint fails here until the format version goes up.
 #[test]
 fn this_build_writes_the_fields_of_its_format() {
-    for (name, mut i) in [
-        ("cs-format5", {
+    for (case, mut i) in [
+        ("cs", {
             let mut i = ready("fields-cs");
             run(&mut i, 0.0, 0.25, 12, 7.0);
             i
         }),
-        ("me-format5", me_at_two_seconds("fields-me")),
+        ("me", me_at_two_seconds("fields-me")),
     ] {
-        let golden = std::fs::read(golden(&format!("{name}.state"))).unwrap();
         let saved = i.get_fmu_state().unwrap();
         let bytes = i.serialize_fmu_state(&saved).unwrap();
         assert_eq!(format_of(&bytes), FORMAT);
-        if format_of(&golden) == FORMAT {
+        let same_format = goldens(case)
+            .into_iter()
+            .filter(|(_, g)| format_of(g) == FORMAT);
+        let mut compared = 0;
+        for (stem, golden) in same_format {
             assert_eq!(
                 fields_of(&bytes),
                 fields_of(&golden),
-                "{name}: the snapshot's fields changed: raise snapshot::FORMAT"
+                "{stem}: the snapshot's fields changed: raise snapshot::FORMAT"
             );
+            compared += 1;
         }
+        assert!(compared > 0, "no golden `{case}` state of format {FORMAT}");
         i.free_fmu_state(saved);
     }
 }
