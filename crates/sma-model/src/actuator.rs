@@ -384,6 +384,7 @@ impl Actuator {
             current: v_dot / r - u.voltage * r_dot / (r * r),
             power: 2.0 * u.voltage * v_dot / r - u.voltage * u.voltage * r_dot / (r * r),
             resistance: r_dot,
+            yield_margin: -p.sigma_dot,
         }
     }
 
@@ -408,6 +409,7 @@ impl Actuator {
             strain_by_load: c.d_strain_d_stress * d_sigma + c.d_strain_d_load,
             stroke_by_load: d_stroke,
             muscle_force_by_load: df_ds * d_sigma + df_dx * d_stroke,
+            yield_margin_by_load: -d_sigma,
         }
     }
 
@@ -460,6 +462,7 @@ impl Actuator {
             austenite_finish_effective: a_f,
             martensite_start_effective: m_s,
             martensite_finish_effective: m_f,
+            yield_margin: self.params.yield_stress - sigma,
         }
     }
 
