@@ -116,7 +116,9 @@ fn directional_derivatives_in_initialization_mode() {
 fn output_derivatives_match_finite_differences_in_time() {
     let mut i = transforming("rates");
     let t = i.get_real(&[vr::TIME]).unwrap()[0];
-    let rates = i.get_real_output_derivatives(&OUTPUTS, &[1; OUTPUTS.len()]).unwrap();
+    let rates = i
+        .get_real_output_derivatives(&OUTPUTS, &[1; OUTPUTS.len()])
+        .unwrap();
     assert!(rates[5] < 0.0, "martensite is transforming: {rates:?}");
     let saved = i.get_fmu_state().unwrap();
     let h = 1e-5;

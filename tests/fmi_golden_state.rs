@@ -191,11 +191,7 @@ fn a_co_simulation_state_continues_bit_identically() {
 
 #[test]
 fn a_model_exchange_state_continues_bit_identically() {
-    check(
-        "me",
-        || me_at_two_seconds("golden-me"),
-        me_continuation,
-    );
+    check("me", || me_at_two_seconds("golden-me"), me_continuation);
 }
 
 /// The field names of a JSON value, depth first in their order, with their

@@ -36,7 +36,7 @@ def model_dirs():
 
 def cargo_version():
     with open(ROOT / "Cargo.toml", "rb") as f:
-        return tomllib.load(f)["package"]["version"]
+        return tomllib.load(f)["workspace"]["package"]["version"]
 
 
 def test_every_model_directory_validates():

@@ -310,13 +310,15 @@ fn package_takes_the_platforms_of_a_binaries_folder() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("both the linux64 binary"));
 }
 
-/// The version in modelDescription.xml is the root Cargo.toml's
-/// (docs/versions.md).
+/// The version in modelDescription.xml is the root Cargo.toml's, the
+/// workspace's package version (docs/versions.md).
 #[test]
 fn fmu_version_is_the_cargo_version() {
     let manifest = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../Cargo.toml"));
     let manifest: toml::Table = manifest.unwrap().parse().unwrap();
-    let version = manifest["package"]["version"].as_str().unwrap();
+    let version = manifest["workspace"]["package"]["version"]
+        .as_str()
+        .unwrap();
     let xml = sma_actuator::fmi2::MODEL_DESCRIPTION_XML;
     assert!(
         xml.contains(&format!(" version=\"{version}\"")),
