@@ -58,50 +58,106 @@ const READABLE: u16 = INIT | SC | SF | SCAN | T | E | EM | CTM;
 /// Where values may be written (Real inputs also in Continuous-Time Mode).
 const WRITABLE: u16 = I | INIT | SC | EM;
 
-/// The FMI functions that take an instance.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Call {
-    SetDebugLogging,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-    SetTime,
-    SetContinuousStates,
-    GetDerivatives,
-    GetEventIndicators,
-    GetContinuousStates,
-    GetNominalsOfContinuousStates,
-    EnterEventMode,
-    NewDiscreteStates,
-    EnterContinuousTimeMode,
-    CompletedIntegratorStep,
+/// The one table of the FMI 2.0 functions: every exported function with
+/// its interface (`Both`, `CoSimulation`, `ModelExchange`) and, for those
+/// that take an instance, the states the standard allows it in (FMI 2.0.4
+/// section 4.2.4 for Co-Simulation, 3.2.3 for Model Exchange). It generates
+/// [`Call`] and its masks, [`FUNCTIONS`] (what the binary exports, checked by
+/// `sma-actuator check-binary` and the packaging) and the names in messages.
+/// The `extern "C"` glue in `ffi` is one function per row; the fuzzer keeps
+/// its own copy of the masks on purpose (it checks these).
+macro_rules! fmi2_functions {
+    (
+        without an instance: $($free:ident),* ;
+        $($call:ident : $iface:ident, $mask:expr ;)*
+    ) => {
+        /// The FMI functions that take an instance.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum Call {
+            $($call,)*
+        }
+
+        impl Call {
+            /// Every call, in the table's order.
+            pub const ALL: &'static [Call] = &[$(Call::$call,)*];
+
+            /// The states in which the standard allows this call.
+            pub const fn allowed(self) -> u16 {
+                match self {
+                    $(Call::$call => $mask,)*
+                }
+            }
+
+            /// The interface the function belongs to; `None`: both.
+            pub const fn interface(self) -> Option<Interface> {
+                match self {
+                    $(Call::$call => fmi2_functions!(@iface $iface),)*
+                }
+            }
+
+            /// The C function's name, e.g. `fmi2DoStep`.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $(Call::$call => concat!("fmi2", stringify!($call)),)*
+                }
+            }
+        }
+
+        /// Every function the FMU binary exports (and nothing else), with
+        /// its interface (`None`: both).
+        pub const FUNCTIONS: &[(&str, Option<Interface>)] = &[
+            $((concat!("fmi2", stringify!($free)), None),)*
+            $((concat!("fmi2", stringify!($call)), fmi2_functions!(@iface $iface)),)*
+        ];
+    };
+    (@iface Both) => { None };
+    (@iface CoSimulation) => { Some(Interface::CoSimulation) };
+    (@iface ModelExchange) => { Some(Interface::ModelExchange) };
+}
+
+fmi2_functions! {
+    without an instance: GetTypesPlatform, GetVersion, Instantiate;
+    SetDebugLogging: Both, ANY_BUT_BUSY | SIP;
+    FreeInstance: Both, ANY_BUT_BUSY;
+    SetupExperiment: Both, I;
+    EnterInitializationMode: Both, I;
+    ExitInitializationMode: Both, INIT;
+    Terminate: Both, SC | SF | EM | CTM;
+    Reset: Both, ANY_BUT_BUSY;
+    GetReal: Both, READABLE;
+    GetInteger: Both, READABLE;
+    GetBoolean: Both, READABLE;
+    GetString: Both, READABLE;
+    SetReal: Both, WRITABLE | CTM;
+    SetInteger: Both, WRITABLE;
+    SetBoolean: Both, WRITABLE;
+    SetString: Both, WRITABLE;
+    GetFMUstate: Both, ANY_BUT_BUSY;
+    SetFMUstate: Both, ANY_BUT_BUSY;
+    FreeFMUstate: Both, ANY_BUT_BUSY;
+    SerializedFMUstateSize: Both, ANY_BUT_BUSY;
+    SerializeFMUstate: Both, ANY_BUT_BUSY;
+    DeSerializeFMUstate: Both, ANY_BUT_BUSY;
+    GetDirectionalDerivative: Both, READABLE;
+    SetRealInputDerivatives: CoSimulation, WRITABLE;
+    GetRealOutputDerivatives: CoSimulation, SC | SF | SCAN | T | E;
+    DoStep: CoSimulation, SC;
+    CancelStep: CoSimulation, SIP;
+    GetStatus: CoSimulation, SC | SIP | SF | T;
+    GetRealStatus: CoSimulation, SC | SIP | SF | T;
+    GetIntegerStatus: CoSimulation, SC | SIP | SF | T;
+    GetBooleanStatus: CoSimulation, SC | SIP | SF | T;
+    GetStringStatus: CoSimulation, SC | SIP | SF | T;
+    SetTime: ModelExchange, EM | CTM;
+    SetContinuousStates: ModelExchange, CTM;
+    GetDerivatives: ModelExchange, EM | CTM | T | E;
+    GetEventIndicators: ModelExchange, INIT | EM | CTM | T | E;
+    GetContinuousStates: ModelExchange, INIT | EM | CTM | T | E;
+    GetNominalsOfContinuousStates: ModelExchange, I | EM | CTM | T | E;
+    EnterEventMode: ModelExchange, EM | CTM;
+    NewDiscreteStates: ModelExchange, EM;
+    EnterContinuousTimeMode: ModelExchange, EM;
+    CompletedIntegratorStep: ModelExchange, CTM;
 }
 
 /// Which interface a function belongs to: a function of the other one
@@ -113,73 +169,9 @@ pub enum Interface {
 }
 
 impl Call {
-    /// The states in which the standard allows this call.
-    pub const fn allowed(self) -> u16 {
-        use Call::*;
-        match self {
-            SetDebugLogging => ANY_BUT_BUSY | SIP,
-            FreeInstance | Reset => ANY_BUT_BUSY,
-            GetFMUstate | SetFMUstate | FreeFMUstate => ANY_BUT_BUSY,
-            SerializedFMUstateSize | SerializeFMUstate | DeSerializeFMUstate => ANY_BUT_BUSY,
-            SetupExperiment | EnterInitializationMode => I,
-            ExitInitializationMode => INIT,
-            Terminate => SC | SF | EM | CTM,
-            GetReal | GetInteger | GetBoolean | GetString => READABLE,
-            GetDirectionalDerivative => READABLE,
-            SetReal => WRITABLE | CTM,
-            SetInteger | SetBoolean | SetString => WRITABLE,
-            SetRealInputDerivatives => WRITABLE,
-            GetRealOutputDerivatives => SC | SF | SCAN | T | E,
-            DoStep => SC,
-            CancelStep => SIP,
-            GetStatus | GetRealStatus | GetIntegerStatus => SC | SIP | SF | T,
-            GetBooleanStatus | GetStringStatus => SC | SIP | SF | T,
-            SetTime => EM | CTM,
-            SetContinuousStates => CTM,
-            GetDerivatives => EM | CTM | T | E,
-            GetEventIndicators | GetContinuousStates => INIT | EM | CTM | T | E,
-            GetNominalsOfContinuousStates => I | EM | CTM | T | E,
-            EnterEventMode => EM | CTM,
-            NewDiscreteStates | EnterContinuousTimeMode => EM,
-            CompletedIntegratorStep => CTM,
-        }
-    }
-
-    /// The interface the function belongs to; `None`: both.
-    pub const fn interface(self) -> Option<Interface> {
-        use Call::*;
-        match self {
-            SetRealInputDerivatives
-            | GetRealOutputDerivatives
-            | DoStep
-            | CancelStep
-            | GetStatus
-            | GetRealStatus
-            | GetIntegerStatus
-            | GetBooleanStatus
-            | GetStringStatus => Some(Interface::CoSimulation),
-            SetTime
-            | SetContinuousStates
-            | GetDerivatives
-            | GetEventIndicators
-            | GetContinuousStates
-            | GetNominalsOfContinuousStates
-            | EnterEventMode
-            | NewDiscreteStates
-            | EnterContinuousTimeMode
-            | CompletedIntegratorStep => Some(Interface::ModelExchange),
-            _ => None,
-        }
-    }
-
     /// Whether the call is allowed in `mode`.
     pub const fn allowed_in(self, mode: Mode) -> bool {
         self.allowed() & mode.bit() != 0
-    }
-
-    /// The C function's name, e.g. `fmi2DoStep`.
-    pub fn name(self) -> String {
-        format!("fmi2{self:?}")
     }
 }
 
@@ -238,5 +230,15 @@ mod tests {
             mode_names(Call::Terminate.allowed()),
             "StepComplete, StepFailed, EventMode, ContinuousTimeMode"
         );
+    }
+
+    #[test]
+    fn the_table_has_the_44_functions_of_both_interfaces_once() {
+        let names: std::collections::BTreeSet<&str> = FUNCTIONS.iter().map(|f| f.0).collect();
+        assert_eq!((FUNCTIONS.len(), names.len()), (44, 44));
+        let of = |i| FUNCTIONS.iter().filter(|f| f.1 == i).count();
+        assert_eq!(of(None) + of(Some(Interface::CoSimulation)), 34);
+        assert_eq!(of(Some(Interface::ModelExchange)), 10);
+        assert_eq!(Call::ALL.len(), 41, "all but the three without an instance");
     }
 }
