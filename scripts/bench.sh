@@ -88,7 +88,8 @@ if [ "${NO_CARGO_BENCH:-0}" != 1 ]; then
 fi
 
 printf '\n== fmpy FMU2Slave (tests/python/bench_dostep.py) ==\n'
-"$target/release/sma-actuator" package --so "$so" --out "$fmu"
+# The native .so: checked against this machine's glibc, not linux64's 2.17.
+"$target/release/sma-actuator" package --so "$so" --glibc-max "$(getconf GNU_LIBC_VERSION | awk '{print $2}')" --out "$fmu"
 if [ ! -x .venv/bin/python ]; then
     python3 -m venv .venv
 fi

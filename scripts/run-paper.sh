@@ -24,11 +24,13 @@ bin="$target/release/sma-actuator"
 # Every platform when the cross toolchains are here: linux64 (glibc 2.17),
 # win64, aarch64-linux, darwin (scripts/cross/build-fmu-binaries.sh).
 if bash scripts/cross/have-toolchains.sh; then
-    bash scripts/cross/build-fmu-binaries.sh
+    SMA_ACTUATOR_BIN="$bin" bash scripts/cross/build-fmu-binaries.sh
     "$bin" package --binaries "$target/fmu-binaries/binaries" --out "$fmu"
 else
     echo "only linux64 from this build; for all platforms: scripts/cross/install-toolchains.sh, then again"
-    "$bin" package --so "$target/release/libsma_actuator.so" --out "$fmu"
+    # The native .so needs this machine's glibc, not linux64's 2.17.
+    host_glibc=$(getconf GNU_LIBC_VERSION | awk '{print $2}')
+    "$bin" package --so "$target/release/libsma_actuator.so" --glibc-max "$host_glibc" --out "$fmu"
 fi
 
 echo

@@ -48,13 +48,18 @@ bash scripts/memcheck.sh 200
 
 step "build, check and package the FMU"
 cargo build --release
-# Only the fmi2* symbols exported, no glibc newer than this machine's.
-bash scripts/check-binary.sh "$target/release/libsma_actuator.so"
+# Every check of the FMU binary (sma-actuator check-binary, the checks of
+# tools/src/binary_check): only the fmi2* symbols exported, NEEDED, NODELETE,
+# and no glibc newer than this machine's (the native build; the .so that
+# ships is the cross-built one, checked against 2.17).
+host_glibc=$(getconf GNU_LIBC_VERSION 2>/dev/null | awk '{print $2}' || true)
+[ -n "$host_glibc" ] || host_glibc=$(ldd --version | head -n 1 | grep -oE '[0-9]+\.[0-9]+$')
+"$target/release/sma-actuator" check-binary "$target/release/libsma_actuator.so" --glibc-max "$host_glibc"
 if [ "$cross" -eq 1 ]; then
     # Built, stripped and checked (exports, glibc <= 2.17, imports, Mac
-    # signature) into $target/fmu-binaries/binaries/<platform>/.
+    # slices and signature) into $target/fmu-binaries/binaries/<platform>/.
     step "cross builds: linux64 (glibc 2.17), win64, aarch64-linux, darwin"
-    bash scripts/cross/build-fmu-binaries.sh
+    SMA_ACTUATOR_BIN="$target/release/sma-actuator" bash scripts/cross/build-fmu-binaries.sh
     step "paper protocol on linux64, win64 (wine), aarch64-linux (qemu): same bits"
     bash scripts/cross/run-paper-platforms.sh "$target/fmu-binaries/binaries"
     step "the FMI Rust tests on the shipped linux64 .so (zigbuilt, glibc 2.17)"
@@ -67,7 +72,8 @@ if [ "$cross" -eq 1 ]; then
     step "package every platform"
     "$target/release/sma-actuator" package --binaries "$target/fmu-binaries/binaries" --out "$fmu"
 else
-    "$target/release/sma-actuator" package --so "$target/release/libsma_actuator.so" --out "$fmu"
+    "$target/release/sma-actuator" package --so "$target/release/libsma_actuator.so" \
+        --glibc-max "$host_glibc" --out "$fmu"
 fi
 
 step "python venv (.venv)"

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Cross-builds the FMU binary (the package only: `-p sma-actuator --lib`,
 # not the CLI or the importer) for each platform, strips it into the FMI
-# layout and checks it:
+# layout and checks it with `sma-actuator check-binary` (exports, glibc
+# <= 2.17, NEEDED/imports, NODELETE, the Mac slices; tools/src/binary_check)
+# and the Mac signature with macho-signature.py:
 #
 #   OUT/binaries/linux64/SmaBipennateActuator.so        x86_64, glibc >= 2.17
 #   OUT/binaries/win64/SmaBipennateActuator.dll         x86_64-pc-windows-gnu
@@ -16,7 +18,10 @@
 #   PLATFORM: linux64 win64 aarch64-linux darwin (default: all four)
 # Environment: CARGO_TARGET_DIR (default: target), FMU_BINARIES_OUT (default:
 #   $CARGO_TARGET_DIR/fmu-binaries), MANIFEST_PATH (default: the repository's
-#   Cargo.toml), CROSS_VENV (default: .venv-cross, see install-toolchains.sh).
+#   Cargo.toml), CROSS_VENV (default: .venv-cross, see install-toolchains.sh),
+#   SMA_ACTUATOR_BIN (the checker: an `sma-actuator` CLI of this tree; default:
+#   built here with the fast-release profile, a no-op after scripts/test.sh's
+#   `cargo test`).
 # Prints wall and CPU time per build and the sizes; exits 1 if a build or a
 # check fails, 2 on a usage error or a missing tool.
 set -euo pipefail
@@ -42,6 +47,20 @@ need() {
 need cargo-zigbuild
 need llvm-strip
 
+# The checker, on this machine (not cross): the CLI of this tree.
+checker=${SMA_ACTUATOR_BIN:-}
+if [ -z "$checker" ]; then
+    echo "build-fmu-binaries: the checker: cargo build -p sma-actuator-tools --bin sma-actuator --profile fast-release"
+    nice cargo build -p sma-actuator-tools --bin sma-actuator --profile fast-release --manifest-path "$manifest"
+    checker=$target_dir/fast-release/sma-actuator
+fi
+[ -x "$checker" ] || { echo "build-fmu-binaries: no checker at $checker" >&2; exit 2; }
+
+# Every check of one binary for one platform; exits 1 if one fails.
+check() {
+    "$checker" check-binary "$1" --platform "$2"
+}
+
 # Runs cargo with wall and CPU time printed after it.
 timed() {
     local label=$1
@@ -65,27 +84,27 @@ install_stripped() {
 build_linux64() {
     timed linux64 cargo zigbuild --target x86_64-unknown-linux-gnu.2.17
     install_stripped "$target_dir/x86_64-unknown-linux-gnu/release/libsma_actuator.so" linux64 so --strip-all
-    bash "$here/check-linux.sh" "$out/binaries/linux64/$model.so" 2.17
+    check "$out/binaries/linux64/$model.so" linux64
 }
 
 # MinGW-w64's gcc links (Debian's gcc-mingw-w64-x86-64). +crt-static asks
 # for libgcc and winpthread inside the DLL (no libgcc_s_seh-1.dll or
 # libwinpthread-1.dll beside it). With Rust 1.95 the DLL imports the same
 # without it (std already links those statically); the flag keeps it so if
-# that changes, and check-win64.sh would catch it either way.
+# that changes, and the imports check (only system DLLs) would catch it either way.
 build_win64() {
     need x86_64-w64-mingw32-gcc
     CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc \
         CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS="-C target-feature=+crt-static" \
         timed win64 cargo build --target x86_64-pc-windows-gnu
     install_stripped "$target_dir/x86_64-pc-windows-gnu/release/sma_actuator.dll" win64 dll --strip-all
-    bash "$here/check-win64.sh" "$out/binaries/win64/$model.dll"
+    check "$out/binaries/win64/$model.dll" win64
 }
 
 build_aarch64_linux() {
     timed aarch64-linux cargo zigbuild --target aarch64-unknown-linux-gnu.2.17
     install_stripped "$target_dir/aarch64-unknown-linux-gnu/release/libsma_actuator.so" aarch64-linux so --strip-all
-    bash "$here/check-linux.sh" "$out/binaries/aarch64-linux/$model.so" 2.17
+    check "$out/binaries/aarch64-linux/$model.so" aarch64-linux
 }
 
 # Mac: each architecture linked by rust-lld (ld64 flavour) against a stub
@@ -94,8 +113,9 @@ build_aarch64_linux() {
 # would export every Rust symbol (~2100). The linker also sets the install
 # name and strips (-x: local symbols, -S: debug info), so the arm64 slice
 # ships exactly as lld signed it (ad hoc; Apple Silicon loads no unsigned
-# code) with no later tool rewriting it; check-darwin.sh verifies the
-# signature. llvm-lipo joins the two slices without touching them.
+# code) with no later tool rewriting it; check-binary checks that it is
+# there and macho-signature.py its page hashes. llvm-lipo joins the two
+# slices without touching them.
 build_darwin() {
     local sdk=$target_dir/macos-sdk-stub
     local lld zig_lib lipo triple var slices=() link_args
@@ -119,7 +139,17 @@ build_darwin() {
     cp "$out/binaries/darwin64/$model.dylib" "$out/binaries/aarch64-darwin/$model.dylib"
     echo "build-fmu-binaries: darwin64: $(stat -c %s "$out/binaries/darwin64/$model.dylib") bytes" \
         "(stripped by the linker): $out/binaries/darwin64/$model.dylib"
-    bash "$here/check-darwin.sh" "$out/binaries/darwin64/$model.dylib"
+    # One universal file in both folders: both slices checked.
+    check "$out/binaries/darwin64/$model.dylib" darwin64
+    cmp -s "$out/binaries/darwin64/$model.dylib" "$out/binaries/aarch64-darwin/$model.dylib"
+    # The arm64 slice's signature: page hashes recomputed (object cannot).
+    local report
+    if report=$(python3 "$here/macho-signature.py" "$out/binaries/darwin64/$model.dylib"); then
+        echo "ok:   code signature (macho-signature.py): $(printf '%s\n' "$report" | paste -sd';' | sed 's/;/; /g')"
+    else
+        echo "FAIL: code signature (macho-signature.py): $(printf '%s\n' "$report" | paste -sd';' | sed 's/;/; /g')"
+        exit 1
+    fi
 }
 
 for p in "${platforms[@]}"; do

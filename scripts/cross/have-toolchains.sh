@@ -8,7 +8,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 venv=${CROSS_VENV:-$root/.venv-cross}
 missing=()
 [ -x "$venv/bin/cargo-zigbuild" ] || missing+=("cargo-zigbuild ($venv)")
-for tool in x86_64-w64-mingw32-gcc aarch64-linux-gnu-gcc qemu-aarch64-static llvm-strip nm readelf; do
+for tool in x86_64-w64-mingw32-gcc aarch64-linux-gnu-gcc qemu-aarch64-static llvm-strip; do
     command -v "$tool" >/dev/null || missing+=("$tool")
 done
 command -v wine64 >/dev/null || [ -x /usr/lib/wine/wine64 ] || missing+=(wine64)

@@ -3,8 +3,8 @@
 # (as root; idempotent, a second run only checks):
 #   - Debian packages: the MinGW-w64 C toolchain (linker for win64, C
 #     importer and test shim), wine64 (runs them), the aarch64 cross gcc (C
-#     importer for aarch64) and qemu-user-static (runs it), binutils and llvm
-#     (the binary checks);
+#     importer for aarch64) and qemu-user-static (runs it), llvm (llvm-strip
+#     and llvm-lipo; the binaries are checked by `sma-actuator check-binary`);
 #   - rustup targets: x86_64-pc-windows-gnu, aarch64-unknown-linux-gnu,
 #     x86_64-apple-darwin + aarch64-apple-darwin (universal2);
 #   - a venv (default .venv-cross at the repository root, or $CROSS_VENV)
@@ -19,7 +19,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 venv=${CROSS_VENV:-$root/.venv-cross}
 apt_packages=(gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64 wine64 gcc-aarch64-linux-gnu
-    libc6-dev-arm64-cross qemu-user-static binutils llvm python3-venv)
+    libc6-dev-arm64-cross qemu-user-static llvm python3-venv)
 rust_targets=(x86_64-pc-windows-gnu aarch64-unknown-linux-gnu x86_64-apple-darwin aarch64-apple-darwin)
 
 step() { echo "install-toolchains: $*"; }

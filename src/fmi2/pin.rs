@@ -9,7 +9,7 @@
 //! - Linux: the `.so` is linked with `-z nodelete` (build.rs), and the
 //!   loader ignores dlclose;
 //! - macOS: dyld never unloads an image with thread-local variables, which
-//!   the dylib has (`__thread_vars`, checked by scripts/cross/check-darwin.sh);
+//!   the dylib has (`__thread_vars`, checked by `sma-actuator check-binary`);
 //! - Windows: [`keep_loaded`] pins the DLL (`GetModuleHandleExW` with
 //!   `GET_MODULE_HANDLE_EX_FLAG_PIN`) at the first handle handed out: the
 //!   DLL, and its file, stay until the process exits.

@@ -1,14 +1,40 @@
-//! Is a file the FMU binary of a platform? The `.fmu` packaging checks each
-//! binary before it goes in: the object format and machine of the platform
-//! (ELF x86_64 / aarch64, PE x86_64, Mach-O x86_64 + arm64, thin or fat), a
-//! shared library, exporting every fmi2 function of
-//! `scripts/cross/fmi2-exports.txt` (the list the cross-build checks use).
+//! The check of an FMU binary: is a file the shared library of a platform,
+//! exporting the FMI 2.0 API and nothing else, loadable where the platform
+//! promises? One checker for the native test build, the cross builds
+//! (`scripts/cross/build-fmu-binaries.sh`) and `sma-actuator package`, which
+//! runs it on every binary it packs; `sma-actuator check-binary` prints it.
+//!
+//! Every platform: the object format and machine, a shared library, every
+//! fmi2 function of the FMU's function table exported as a function,
+//! nothing else exported, no Rust-mangled symbol. Then per format:
+//! - ELF ([`elf`]): no `GLIBC_x.y` symbol version newer than the ceiling
+//!   (the platform's 2.17, or [`Options::glibc_max`]), NEEDED only system
+//!   libraries, `DF_1_NODELETE`, a non-executable stack;
+//! - PE ([`pe`]): imports only DLLs every Windows 10+ has;
+//! - Mach-O ([`macho`]): one universal file with the x86_64 and arm64
+//!   slices, and in each: the export trie and the external symbols, only
+//!   system dylibs, thread-local variables (dyld never unloads the image),
+//!   the minimum macOS, a code signature on arm64 (its page hashes:
+//!   `scripts/cross/macho-signature.py`, which `object` cannot check).
+//!
+//! A file that is no object file at all, or whose headers are cut short,
+//! is [`Unreadable`]; anything else gives a [`Report`] of checks.
 
-use object::read::macho::{FatArch, MachOFatFile32, MachOFatFile64};
-use object::{Architecture, BinaryFormat, FileKind, Object, ObjectKind};
+mod elf;
+mod macho;
+mod pe;
+mod symbols;
 
-/// The functions every FMU binary exports, one a line.
-pub const FMI2_EXPORTS: &str = include_str!("../../scripts/cross/fmi2-exports.txt");
+use object::{Architecture, BinaryFormat, FileKind};
+use std::cmp::Ordering;
+use std::fmt;
+use std::str::FromStr;
+
+/// The functions every FMU binary exports (and nothing else): the names of
+/// the FMU's one table of FMI functions (`sma_actuator::fmi2::machine`).
+pub fn fmi2_exports() -> impl Iterator<Item = &'static str> {
+    sma_actuator::fmi2::machine::FUNCTIONS.iter().map(|f| f.0)
+}
 
 /// An FMI 2.0 platform folder this project ships.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,6 +47,10 @@ pub struct Platform {
     pub arch: Architecture,
     /// The oldest system the binary is built for.
     pub min_os: &'static str,
+    /// Linux: the newest `GLIBC_` symbol version the binary may need.
+    pub glibc_max: Option<&'static str>,
+    /// Mac: the newest minimum macOS the slice may declare.
+    pub macos_min: Option<&'static str>,
 }
 
 /// Every platform of the `.fmu`, in the order of the archive.
@@ -31,6 +61,8 @@ pub const PLATFORMS: [Platform; 5] = [
         format: BinaryFormat::Elf,
         arch: Architecture::X86_64,
         min_os: "Linux x86-64 with glibc 2.17 or newer (manylinux2014: RHEL/CentOS 7, Ubuntu 14.04 and later)",
+        glibc_max: Some("2.17"),
+        macos_min: None,
     },
     Platform {
         folder: "aarch64-linux",
@@ -38,6 +70,8 @@ pub const PLATFORMS: [Platform; 5] = [
         format: BinaryFormat::Elf,
         arch: Architecture::Aarch64,
         min_os: "Linux aarch64 with glibc 2.17 or newer",
+        glibc_max: Some("2.17"),
+        macos_min: None,
     },
     Platform {
         folder: "win64",
@@ -45,6 +79,8 @@ pub const PLATFORMS: [Platform; 5] = [
         format: BinaryFormat::Pe,
         arch: Architecture::X86_64,
         min_os: "Windows 10 (x64) or newer",
+        glibc_max: None,
+        macos_min: None,
     },
     Platform {
         folder: "darwin64",
@@ -52,6 +88,8 @@ pub const PLATFORMS: [Platform; 5] = [
         format: BinaryFormat::MachO,
         arch: Architecture::X86_64,
         min_os: "macOS 10.12 on Intel (built and checked, not run on a Mac)",
+        glibc_max: None,
+        macos_min: Some("10.12"),
     },
     Platform {
         folder: "aarch64-darwin",
@@ -59,6 +97,8 @@ pub const PLATFORMS: [Platform; 5] = [
         format: BinaryFormat::MachO,
         arch: Architecture::Aarch64,
         min_os: "macOS 11.0 on Apple Silicon (built and checked, not run on a Mac)",
+        glibc_max: None,
+        macos_min: Some("11.0"),
     },
 ];
 
@@ -67,14 +107,186 @@ pub fn platform(folder: &str) -> Option<Platform> {
     PLATFORMS.iter().copied().find(|p| p.folder == folder)
 }
 
-/// Checks `bytes` as the binary of `p`; the error says what it is instead.
-pub fn check(p: &Platform, bytes: &[u8]) -> Result<(), String> {
-    let kind = FileKind::parse(bytes).map_err(|_| format!("not {}", describe(p)))?;
-    match kind {
-        FileKind::MachOFat32 => fat_slice(p, MachOFatFile32::parse(bytes), bytes),
-        FileKind::MachOFat64 => fat_slice(p, MachOFatFile64::parse(bytes), bytes),
-        _ => check_thin(p, bytes),
+/// A dotted version number (`2.17`, `2.2.5`, `10.12`); `2.17` and `2.17.0`
+/// compare equal.
+#[derive(Clone, Debug)]
+pub struct Version(Vec<u32>);
+
+impl Version {
+    fn significant(&self) -> &[u32] {
+        let n = self.0.iter().rposition(|&c| c != 0).map_or(0, |i| i + 1);
+        &self.0[..n]
     }
+}
+
+impl FromStr for Version {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let parts: Result<Vec<u32>, _> = s.split('.').map(str::parse).collect();
+        match parts {
+            Ok(p) if !s.is_empty() => Ok(Self(p)),
+            _ => Err(format!("`{s}` is not a version such as 2.17")),
+        }
+    }
+}
+
+impl fmt::Display for Version {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let parts: Vec<String> = self.0.iter().map(u32::to_string).collect();
+        f.write_str(&parts.join("."))
+    }
+}
+
+impl PartialEq for Version {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Version {}
+impl PartialOrd for Version {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Version {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.significant().cmp(other.significant())
+    }
+}
+
+/// What a check may be told beyond the platform.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Linux: the newest glibc the binary may need, instead of the
+    /// platform's (the native test build: this machine's glibc).
+    pub glibc_max: Option<Version>,
+}
+
+/// One check: a short name (`exports`, `x86_64 dylibs`), whether it
+/// passed, and what was found.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Check {
+    pub name: String,
+    pub passed: bool,
+    pub detail: String,
+}
+
+/// Every check of one binary against one platform.
+#[derive(Clone, Debug)]
+pub struct Report {
+    pub platform: Platform,
+    pub checks: Vec<Check>,
+    /// What was found beside the checks (other symbol versions, a search
+    /// path, the install name).
+    pub notes: Vec<String>,
+}
+
+impl Report {
+    fn new(platform: Platform) -> Self {
+        Self {
+            platform,
+            checks: Vec::new(),
+            notes: Vec::new(),
+        }
+    }
+
+    /// Whether every check passed.
+    pub fn passed(&self) -> bool {
+        self.checks.iter().all(|c| c.passed)
+    }
+
+    /// The checks that failed.
+    pub fn failures(&self) -> impl Iterator<Item = &Check> {
+        self.checks.iter().filter(|c| !c.passed)
+    }
+
+    /// The check of that name, if it ran.
+    pub fn get(&self, name: &str) -> Option<&Check> {
+        self.checks.iter().find(|c| c.name == name)
+    }
+
+    fn add(&mut self, name: impl Into<String>, passed: bool, detail: impl Into<String>) {
+        self.checks.push(Check {
+            name: name.into(),
+            passed,
+            detail: detail.into(),
+        });
+    }
+
+    /// The failed checks, `name: detail` joined by `; `.
+    pub fn failure_summary(&self) -> String {
+        let failed: Vec<String> = self
+            .failures()
+            .map(|c| format!("{}: {}", c.name, c.detail))
+            .collect();
+        failed.join("; ")
+    }
+}
+
+/// The file is no object file the checker can read (not ELF, PE or
+/// Mach-O, or its headers are cut short or damaged).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Unreadable(pub String);
+
+impl fmt::Display for Unreadable {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Unreadable {}
+
+/// Checks `bytes` as the binary of `p` with the platform's limits; the
+/// error says what failed and what was found.
+pub fn check(p: &Platform, bytes: &[u8]) -> Result<(), String> {
+    match check_binary(p, bytes, &Options::default()) {
+        Ok(r) if r.passed() => Ok(()),
+        Ok(r) => Err(r.failure_summary()),
+        Err(e) => Err(e.0),
+    }
+}
+
+/// Runs every check of `p` on `bytes`.
+pub fn check_binary(p: &Platform, bytes: &[u8], opts: &Options) -> Result<Report, Unreadable> {
+    let kind = kind(bytes)?;
+    let mut report = Report::new(*p);
+    match (p.format, kind) {
+        (BinaryFormat::Elf, FileKind::Elf64 | FileKind::Elf32) => {
+            elf::check(p, bytes, kind, opts, &mut report)?
+        }
+        (BinaryFormat::Pe, FileKind::Pe64 | FileKind::Pe32) => {
+            pe::check(p, bytes, kind, &mut report)?
+        }
+        (BinaryFormat::MachO, FileKind::MachO64 | FileKind::MachOFat32 | FileKind::MachOFat64) => {
+            macho::check(p, bytes, &mut report)?
+        }
+        _ => {
+            let found = what_is(bytes)?;
+            report.add(
+                "format",
+                false,
+                format!("{found}, not {} ({})", describe(p), p.folder),
+            );
+        }
+    }
+    Ok(report)
+}
+
+/// The platforms `bytes` is a binary of by its format and machine alone
+/// (a universal Mach-O file: those of its slices); empty if none.
+pub fn infer_platforms(bytes: &[u8]) -> Result<Vec<Platform>, Unreadable> {
+    let (format, arches) = match kind(bytes)? {
+        FileKind::Elf64 => (BinaryFormat::Elf, vec![elf::architecture(bytes)?]),
+        FileKind::Pe64 => (BinaryFormat::Pe, vec![pe::architecture(bytes)?]),
+        FileKind::MachO64 | FileKind::MachOFat32 | FileKind::MachOFat64 => {
+            (BinaryFormat::MachO, macho::architectures(bytes)?)
+        }
+        _ => return Ok(Vec::new()),
+    };
+    Ok(PLATFORMS
+        .into_iter()
+        .filter(|p| p.format == format && arches.contains(&p.arch))
+        .collect())
 }
 
 /// What the binary of `p` must be, for messages.
@@ -84,64 +296,56 @@ pub fn describe(p: &Platform) -> String {
         BinaryFormat::Pe => "a PE",
         _ => "a Mach-O",
     };
-    format!("{format} {:?} shared library", p.arch)
+    format!("{format} {} shared library", arch_name(p.format, p.arch))
 }
 
-fn fat_slice<F: FatArch>(
-    p: &Platform,
-    fat: object::read::Result<object::read::macho::MachOFatFile<'_, F>>,
-    bytes: &[u8],
-) -> Result<(), String> {
-    let fat = fat.map_err(|e| format!("a damaged universal Mach-O file ({e})"))?;
-    let slice = fat
-        .arches()
-        .iter()
-        .find(|a| a.architecture() == p.arch)
-        .ok_or_else(|| format!("a universal Mach-O file without a {:?} slice", p.arch))?;
-    let data = slice
-        .data(bytes)
-        .map_err(|e| format!("a damaged universal Mach-O file ({e})"))?;
-    check_thin(p, data)
-}
-
-fn check_thin(p: &Platform, bytes: &[u8]) -> Result<(), String> {
-    let file = object::File::parse(bytes).map_err(|e| format!("not {} ({e})", describe(p)))?;
-    let found = (file.format(), file.architecture());
-    if found != (p.format, p.arch) || file.kind() != ObjectKind::Dynamic {
-        return Err(format!(
-            "{:?} {:?} {:?}, not {}",
-            found.0,
-            found.1,
-            file.kind(),
-            describe(p)
-        ));
+/// What `bytes` is, for messages: `an ELF aarch64 shared library`.
+pub fn what_is(bytes: &[u8]) -> Result<String, Unreadable> {
+    match kind(bytes)? {
+        FileKind::Elf32 | FileKind::Elf64 => elf::what_is(bytes),
+        FileKind::Pe32 | FileKind::Pe64 => pe::what_is(bytes),
+        FileKind::MachO32 | FileKind::MachO64 | FileKind::MachOFat32 | FileKind::MachOFat64 => {
+            macho::what_is(bytes)
+        }
+        FileKind::Coff | FileKind::CoffBig | FileKind::CoffImport => {
+            Ok("a COFF object file".into())
+        }
+        _ => Ok("an object file of another format".into()),
     }
-    let exports = file
-        .exports()
-        .map_err(|e| format!("unreadable export table ({e})"))?;
-    let names: Vec<&[u8]> = exports.iter().map(|e| e.name()).collect();
-    let prefix: &[u8] = if p.format == BinaryFormat::MachO {
-        b"_"
-    } else {
-        b""
-    };
-    let missing: Vec<&str> = FMI2_EXPORTS
-        .lines()
-        .filter(|f| {
-            !names
-                .iter()
-                .any(|n| n.strip_prefix(prefix) == Some(f.as_bytes()))
-        })
-        .collect();
-    match missing.as_slice() {
-        [] => Ok(()),
-        m => Err(format!(
-            "{} that does not export {} of the fmi2 functions ({}{})",
-            describe(p),
-            m.len(),
-            m[..m.len().min(3)].join(", "),
-            if m.len() > 3 { ", ..." } else { "" }
-        )),
+}
+
+fn kind(bytes: &[u8]) -> Result<FileKind, Unreadable> {
+    FileKind::parse(bytes).map_err(|_| {
+        let start: String = bytes
+            .iter()
+            .take(8)
+            .map(|&b| {
+                if b.is_ascii_graphic() || b == b' ' {
+                    char::from(b)
+                } else {
+                    '.'
+                }
+            })
+            .collect();
+        Unreadable(format!(
+            "not an ELF, PE or Mach-O file ({} bytes, starting `{start}`)",
+            bytes.len()
+        ))
+    })
+}
+
+/// The name of an architecture as the platform's tools write it.
+fn arch_name(format: BinaryFormat, arch: Architecture) -> &'static str {
+    match (format, arch) {
+        (BinaryFormat::MachO, Architecture::Aarch64) => "arm64",
+        (_, Architecture::X86_64) => "x86_64",
+        (_, Architecture::Aarch64) => "aarch64",
+        (_, Architecture::I386) => "i386",
+        (_, Architecture::Arm) => "arm",
+        (_, Architecture::Riscv64) => "riscv64",
+        (_, Architecture::PowerPc64) => "ppc64",
+        (_, Architecture::PowerPc) => "ppc",
+        _ => "other-architecture",
     }
 }
 
@@ -152,20 +356,38 @@ mod tests {
     #[test]
     fn text_is_no_binary() {
         let e = check(&PLATFORMS[0], b"# README\n").unwrap_err();
-        assert!(e.contains("not an ELF X86_64 shared library"), "{e}");
+        assert!(e.contains("not an ELF, PE or Mach-O file"), "{e}");
+        assert!(e.contains("starting `# README`"), "{e}");
+        assert!(infer_platforms(b"# README\n").is_err());
     }
 
     #[test]
     fn the_list_has_the_cs_and_me_functions() {
         // 24 common + 10 CS-only + 10 ME-only functions of fmi2Functions.h.
-        assert_eq!(FMI2_EXPORTS.lines().count(), 44);
-        assert!(FMI2_EXPORTS.lines().any(|l| l == "fmi2DoStep"));
-        assert!(FMI2_EXPORTS.lines().any(|l| l == "fmi2GetDerivatives"));
+        assert_eq!(fmi2_exports().count(), 44);
+        assert_eq!(symbols::expected().len(), 44);
+        assert!(fmi2_exports().any(|l| l == "fmi2DoStep"));
+        assert!(fmi2_exports().any(|l| l == "fmi2GetDerivatives"));
     }
 
     #[test]
     fn platforms_by_folder() {
         assert_eq!(platform("win64").map(|p| p.ext), Some("dll"));
         assert!(platform("win32").is_none());
+        assert_eq!(describe(&PLATFORMS[0]), "an ELF x86_64 shared library");
+        assert_eq!(describe(&PLATFORMS[4]), "a Mach-O arm64 shared library");
+    }
+
+    #[test]
+    fn versions_compare_by_number() {
+        let v = |s: &str| s.parse::<Version>().unwrap();
+        assert!(v("2.2.5") < v("2.17"));
+        assert!(v("2.17") < v("2.34"));
+        assert_eq!(v("2.17"), v("2.17.0"));
+        assert!(v("10.12") < v("11.0"));
+        assert_eq!(v("2.2.5").to_string(), "2.2.5");
+        for bad in ["", "2.", "two", "2.17a", "GLIBC_2.17"] {
+            assert!(bad.parse::<Version>().is_err(), "{bad}");
+        }
     }
 }

@@ -33,10 +33,11 @@ fn s(p: &Path) -> &str {
 
 #[test]
 fn every_subcommand_has_help() {
-    let subcommands: [&[&str]; 5] = [
+    let subcommands: [&[&str]; 6] = [
         &["--help"],
         &["simulate", "--help"],
         &["package", "--help"],
+        &["check-binary", "--help"],
         &["sweep", "--help"],
         &["hierarchy", "--help"],
     ];
@@ -202,11 +203,33 @@ fn cdylib() -> PathBuf {
     so
 }
 
+/// This machine's glibc (`getconf GNU_LIBC_VERSION`: "glibc 2.36"): the
+/// `--glibc-max` that `package` needs for the native cdylib, built against it.
+fn host_glibc() -> String {
+    let o = Command::new("getconf")
+        .arg("GNU_LIBC_VERSION")
+        .output()
+        .expect("run getconf");
+    let text = String::from_utf8_lossy(&o.stdout);
+    let version = text.split_whitespace().nth(1).expect("glibc X.Y");
+    version.to_string()
+}
+
 #[test]
 fn package_then_simulate_through_the_fmu_equals_the_native_run() {
     let dir = scratch("fmu");
     let fmu = dir.join("SmaBipennateActuator.fmu");
-    let o = run(&["package", "--so", s(&cdylib()), "--out", s(&fmu)]);
+    let glibc = host_glibc();
+    let so = cdylib();
+    let o = run(&[
+        "package",
+        "--so",
+        s(&so),
+        "--glibc-max",
+        &glibc,
+        "--out",
+        s(&fmu),
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let short = ["--stop-time", "12", "--output-step", "0.05"];
     let mut csvs = Vec::new();
@@ -256,10 +279,53 @@ fn package_refuses_a_file_that_is_no_fmu_binary() {
     let o = run(&["package", "--dll", s(&cdylib()), "--out", s(&fmu)]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("must be a PE X86_64 shared library (win64)"),
+        err.contains("must be a PE x86_64 shared library (win64)"),
         "{err}"
     );
-    assert!(err.contains("Elf"), "{err}");
+    assert!(err.contains("it is an ELF x86_64 shared library"), "{err}");
+}
+
+/// `package` runs every check of `check-binary`: the native cdylib needs
+/// this machine's glibc, newer than linux64's 2.17, so without
+/// `--glibc-max` it is refused, naming the check and the version found.
+#[test]
+fn package_runs_the_full_binary_check() {
+    let dir = scratch("fullcheck");
+    let fmu = dir.join("x.fmu");
+    let so = cdylib();
+    let bytes = std::fs::read(&so).unwrap();
+    let linux64 = sma_actuator_tools::binary_check::platform("linux64").unwrap();
+    let report =
+        sma_actuator_tools::binary_check::check_binary(&linux64, &bytes, &Default::default())
+            .unwrap();
+    let o = run(&["package", "--so", s(&so), "--out", s(&fmu)]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    if report.passed() {
+        println!("skipped: this machine's glibc is no newer than 2.17");
+        assert!(o.status.success(), "{err}");
+        return;
+    }
+    assert!(!o.status.success());
+    assert!(!fmu.exists());
+    for part in [
+        "is no valid linux64 binary (1 of 9 checks failed",
+        "glibc: needs a newer glibc: newest GLIBC_",
+        "ceiling 2.17 (the linux64 baseline)",
+    ] {
+        assert!(err.contains(part), "`{part}` not in: {err}");
+    }
+    let o = run(&[
+        "package",
+        "--so",
+        s(&so),
+        "--glibc-max",
+        &host_glibc(),
+        "--out",
+        s(&fmu),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("not 2.17"), "{err}");
 }
 
 /// `--binaries DIR` takes every platform folder present and says which
@@ -280,10 +346,13 @@ fn package_takes_the_platforms_of_a_binaries_folder() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("holds none"));
     std::fs::copy(cdylib(), linux.join("SmaBipennateActuator.so")).unwrap();
+    let glibc = host_glibc();
     let o = run(&[
         "package",
         "--binaries",
         s(&dir.join("bin")),
+        "--glibc-max",
+        &glibc,
         "--out",
         s(&fmu),
     ]);
@@ -304,6 +373,8 @@ fn package_takes_the_platforms_of_a_binaries_folder() {
         s(&dir.join("bin")),
         "--so",
         s(&cdylib()),
+        "--glibc-max",
+        &glibc,
         "--out",
         s(&fmu),
     ]);

@@ -2,6 +2,7 @@
 //! model (natively or through its FMU), package the FMU, and rerun the
 //! paper's two studies (their commands live in `sma_actuator_tools::studies`).
 
+mod check_binary;
 mod csv_out;
 mod envelope;
 mod fmu_plant;
@@ -34,6 +35,11 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Build the FMI 2.0 archive SmaBipennateActuator.fmu (Co-Simulation and Model Exchange).
     Package(package_cmd::PackageArgs),
+    /// Check an FMU binary (.so, .dll, universal .dylib): format and machine,
+    /// exactly the fmi2* functions exported, glibc ceiling, NEEDED/imported
+    /// libraries, NODELETE, the Mac slices; exit 1 if a check fails, 2 if
+    /// the file cannot be read or is no ELF, PE or Mach-O file.
+    CheckBinary(check_binary::CheckBinaryArgs),
     /// Run the sensitivity sweep of the paper's Fig. 6: Spearman's rho of each
     /// design factor with the peak force, samples as CSV, tornado plot and
     /// design maps as PNG.
@@ -57,6 +63,8 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match &cli.command {
+        // Its own exit status: 1 a check failed, 2 the file is unreadable.
+        Command::CheckBinary(args) => return check_binary::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Package(args) => package_cmd::run(args),
         Command::Sweep(args) => studies::run_sweep_command(args).map_err(Into::into),

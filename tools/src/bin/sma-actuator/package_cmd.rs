@@ -2,7 +2,7 @@
 
 use clap::Args;
 use sma_actuator::fmi2::{variables::VARIABLES, GUID, MODEL_DESCRIPTION_XML, MODEL_IDENTIFIER};
-use sma_actuator_tools::binary_check::{self, Platform, PLATFORMS};
+use sma_actuator_tools::binary_check::{self, Options, Platform, Version, PLATFORMS};
 use sma_actuator_tools::package::{self, Contents};
 use std::error::Error;
 use std::path::{Path, PathBuf};
@@ -33,15 +33,26 @@ pub struct PackageArgs {
     /// The Windows x64 FMU library (win64).
     #[arg(long, value_name = "PATH")]
     pub dll: Vec<PathBuf>,
-    /// A Mac FMU library: its x86_64 slice makes darwin64, its arm64 slice
-    /// aarch64-darwin (a universal dylib goes to both).
+    /// The Mac FMU library: one universal x86_64 + arm64 dylib, which goes
+    /// to darwin64 and aarch64-darwin (fmpy loads darwin64 on both kinds of Mac).
     #[arg(long, value_name = "PATH")]
     pub dylib: Vec<PathBuf>,
+    /// Linux binaries: the newest glibc symbol version allowed [default:
+    /// the platform's, 2.17]. Every binary gets the checks of
+    /// `sma-actuator check-binary`; a native build needs this machine's
+    /// glibc here (`getconf GNU_LIBC_VERSION`), and the .fmu then runs
+    /// only where glibc is at least as new.
+    #[arg(long, value_name = "VERSION", value_parser = parse_version)]
+    pub glibc_max: Option<Version>,
     /// Modelling notes for documentation/index.html: an HTML fragment, or
     /// Markdown if the name ends in .md [default: docs/modelling.html, else
     /// docs/modelling.md; a placeholder pointing to the README if neither].
     #[arg(long, value_name = "PATH")]
     pub modelling: Option<PathBuf>,
+}
+
+fn parse_version(s: &str) -> Result<Version, String> {
+    s.parse()
 }
 
 /// One binary that goes in: its platform, where it came from, its bytes.
@@ -96,14 +107,17 @@ pub fn run(args: &PackageArgs) -> Result<(), Box<dyn Error>> {
 
 /// Every binary the options name, checked, each platform once.
 fn gather(args: &PackageArgs) -> Result<Vec<Binary>, Box<dyn Error>> {
+    let opts = Options {
+        glibc_max: args.glibc_max.clone(),
+    };
     let mut found = Vec::new();
     if let Some(dir) = &args.binaries {
-        found.extend(from_folder(dir)?);
+        found.extend(from_folder(dir, &opts)?);
     }
     let given = args.so.iter().map(|p| ("--so", p));
     let given = given.chain(args.dll.iter().map(|p| ("--dll", p)));
     for (option, path) in given.chain(args.dylib.iter().map(|p| ("--dylib", p))) {
-        found.extend(from_option(option, path)?);
+        found.extend(from_option(option, path, &opts)?);
     }
     if found.is_empty() {
         if args.binaries.is_some() {
@@ -114,7 +128,7 @@ fn gather(args: &PackageArgs) -> Result<Vec<Binary>, Box<dyn Error>> {
             )
             .into());
         }
-        found.extend(from_option("--so", &beside_executable()?)?);
+        found.extend(from_option("--so", &beside_executable()?, &opts)?);
     }
     for (i, b) in found.iter().enumerate() {
         if let Some(a) = found[..i].iter().find(|a| a.platform == b.platform) {
@@ -133,8 +147,46 @@ fn folders() -> String {
     PLATFORMS.map(|p| p.folder).join(", ")
 }
 
+/// Every check of `binary_check` on the binary of `p`; the error names
+/// the file (`from`), each failed check and what it found.
+fn full_check(p: &Platform, from: &str, bytes: &[u8], opts: &Options) -> Result<(), String> {
+    match binary_check::check_binary(p, bytes, opts) {
+        Ok(report) if report.passed() => {
+            if let (Some(given), Some(own)) = (&opts.glibc_max, p.glibc_max) {
+                if own.parse::<Version>().is_ok_and(|own| *given > own) {
+                    eprintln!(
+                        "note: {from}: checked against glibc {given} (--glibc-max), not {own}: \
+                         the {} binary may need a glibc newer than the documentation says",
+                        p.folder
+                    );
+                }
+            }
+            Ok(())
+        }
+        Ok(report) => {
+            let hint = if report.get("glibc").is_some_and(|c| !c.passed) {
+                " (a build for this machine: give --glibc-max with its glibc, \
+                 `getconf GNU_LIBC_VERSION`; the portable one: scripts/cross/build-fmu-binaries.sh)"
+            } else {
+                ""
+            };
+            Err(format!(
+                "{from} is no valid {} binary ({} of {} checks failed; `sma-actuator check-binary` lists them all): {}{hint}",
+                p.folder,
+                report.failures().count(),
+                report.checks.len(),
+                report.failure_summary()
+            ))
+        }
+        Err(e) => Err(format!(
+            "{from}: must be {} exporting the fmi2 functions; it is {e}",
+            binary_check::describe(p)
+        )),
+    }
+}
+
 /// The binaries under `dir`/<platform>/, each checked for its platform.
-fn from_folder(dir: &Path) -> Result<Vec<Binary>, Box<dyn Error>> {
+fn from_folder(dir: &Path, opts: &Options) -> Result<Vec<Binary>, Box<dyn Error>> {
     let mut out = Vec::new();
     for p in PLATFORMS {
         let path = dir
@@ -145,15 +197,8 @@ fn from_folder(dir: &Path) -> Result<Vec<Binary>, Box<dyn Error>> {
         }
         let bytes = std::fs::read(&path)
             .map_err(|e| format!("--binaries {}: {}: {e}", dir.display(), path.display()))?;
-        binary_check::check(&p, &bytes).map_err(|e| {
-            format!(
-                "--binaries {}: {} must be {} exporting the fmi2 functions; it is {e}",
-                dir.display(),
-                path.display(),
-                binary_check::describe(&p)
-            )
-        })?;
         let from = format!("--binaries {}", path.display());
+        full_check(&p, &from, &bytes, opts)?;
         out.push(Binary {
             platform: p,
             from,
@@ -163,9 +208,9 @@ fn from_folder(dir: &Path) -> Result<Vec<Binary>, Box<dyn Error>> {
     Ok(out)
 }
 
-/// The binary of one `--so`/`--dll`/`--dylib` option: every platform of
-/// that kind it passes the check for (a universal dylib passes two).
-fn from_option(option: &str, path: &Path) -> Result<Vec<Binary>, Box<dyn Error>> {
+/// The binary of one `--so`/`--dll`/`--dylib` option: for every platform of
+/// that kind its format and machine say (a universal dylib: two), checked.
+fn from_option(option: &str, path: &Path, opts: &Options) -> Result<Vec<Binary>, Box<dyn Error>> {
     let ext = option.trim_start_matches('-');
     let bytes = std::fs::read(path).map_err(|e| {
         format!(
@@ -174,37 +219,42 @@ fn from_option(option: &str, path: &Path) -> Result<Vec<Binary>, Box<dyn Error>>
         )
     })?;
     let kinds: Vec<Platform> = PLATFORMS.into_iter().filter(|p| p.ext == ext).collect();
-    let results: Vec<_> = kinds
-        .iter()
-        .map(|p| binary_check::check(p, &bytes))
-        .collect();
-    let fits: Vec<Binary> = kinds
-        .iter()
-        .zip(&results)
-        .filter(|(_, r)| r.is_ok())
-        .map(|(p, _)| Binary {
-            platform: *p,
-            from: format!("{option} {}", path.display()),
-            bytes: bytes.clone(),
-        })
-        .collect();
-    if fits.is_empty() {
-        let wanted: Vec<String> = kinds
+    let wanted = || {
+        let w: Vec<String> = kinds
             .iter()
             .map(|p| format!("{} ({})", binary_check::describe(p), p.folder))
             .collect();
-        let why = results
-            .into_iter()
-            .find_map(Result::err)
-            .unwrap_or_default();
+        w.join(" or ")
+    };
+    let from = format!("{option} {}", path.display());
+    let fits: Vec<Platform> = binary_check::infer_platforms(&bytes)
+        .map_err(|e| {
+            format!(
+                "{from}: must be {} exporting the fmi2 functions; it is {e}",
+                wanted()
+            )
+        })?
+        .into_iter()
+        .filter(|p| p.ext == ext)
+        .collect();
+    if fits.is_empty() {
+        let what = binary_check::what_is(&bytes).unwrap_or_else(|e| e.0);
         return Err(format!(
-            "{option} {}: must be {} exporting the fmi2 functions; it is {why}",
-            path.display(),
-            wanted.join(" or ")
+            "{from}: must be {} exporting the fmi2 functions; it is {what}",
+            wanted()
         )
         .into());
     }
-    Ok(fits)
+    let mut out = Vec::new();
+    for p in fits {
+        full_check(&p, &from, &bytes, opts)?;
+        out.push(Binary {
+            platform: p,
+            from: from.clone(),
+            bytes: bytes.clone(),
+        });
+    }
+    Ok(out)
 }
 
 /// `libsma_actuator.so` in the folder of the running executable: cargo puts
