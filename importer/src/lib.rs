@@ -76,6 +76,9 @@ macro_rules! functions {
         }
 
         impl $table {
+            /// The C names of the functions, in the table's order.
+            pub const NAMES: &'static [&'static str] = &[$(stringify!($name)),*];
+
             /// Resolves every function; a missing one is an error naming it.
             pub(crate) unsafe fn resolve(lib: &Library) -> Result<Self, libloading::Error> {
                 Ok(Self {
