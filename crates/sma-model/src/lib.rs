@@ -5,8 +5,11 @@
 //! kinematics and force (eqs 8, 10–12); `model` assembles them into one ODE
 //! system; `actuator` runs it in time; `limits` is the validity envelope
 //! (yield, temperature, slack wire, voltage) every user of the model checks;
-//! `protocol` is the paper's pulsed-voltage experiment. The time integration
-//! is the `radau5` crate's; this crate knows nothing of FMI.
+//! `protocol` is the paper's pulsed-voltage experiment; `convection` the
+//! correlations of natural, forced and mixed convection from the thin wire
+//! to air (an h that depends on T and the air velocity, not yet used by eq
+//! 6). The time integration is the `radau5` crate's; this crate knows
+//! nothing of FMI.
 
 // `!(x > 0.0)` is written on purpose throughout: NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -14,6 +17,7 @@
 pub mod actuator;
 pub mod bipennate;
 pub mod constitutive;
+pub mod convection;
 pub mod kinetics;
 pub mod limits;
 pub mod model;

@@ -1,9 +1,12 @@
 //! The model's specification, by area: the paper's figures with their
-//! tolerances (`paper`), the hierarchy (`hierarchy`), cycle stability over a
-//! life (`life`), the numerics (`numerics`), parameter checks (`params`),
-//! the heat balance (`thermal`). One test binary: cargo links it once.
+//! tolerances (`paper`), the convection correlations against published
+//! measurements (`convection`), the hierarchy (`hierarchy`), cycle
+//! stability over a life (`life`), the numerics (`numerics`), parameter
+//! checks (`params`), the heat balance (`thermal`). One test binary: cargo
+//! links it once.
 
 mod common;
+mod convection;
 mod hierarchy;
 mod life;
 mod numerics;
