@@ -5,9 +5,10 @@
 # Exchange one (instantiate ME -> init -> Event Mode -> Continuous-Time
 # steps with derivatives and event indicators -> an event -> FMU states ->
 # terminate -> free), driven by the ignored test
-# `memcheck_cycles` in tests/hardening_memory.rs, then over
-# tests/fmi_foreign_pointers.rs (bad pointers to every entry point). Fails
-# on any memcheck error or on a definite or indirect leak.
+# `memcheck_cycles` in tests/hardening_memory.rs, then over the suites
+# foreign_pointers (bad pointers to every entry point) and me_calls (Model
+# Exchange) of tests/fmi/, by a module filter. Fails on any memcheck error
+# or on a definite or indirect leak.
 #
 #   scripts/memcheck.sh [CYCLES]     (default 10000; CI passes e.g. 200)
 #
@@ -25,14 +26,15 @@ if ! command -v valgrind >/dev/null 2>&1; then
     exit 1
 fi
 
-# The test executable of tests/NAME.rs (built here if needed).
+# The test executable of the test target NAME (tests/NAME.rs or
+# tests/NAME/main.rs; built here if needed).
 test_exe() {
     local exe
     exe=$(cargo test --workspace --profile fast-release --test "$1" --no-run --message-format=json 2>/dev/null \
         | grep "\"name\":\"$1\"" \
         | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -n 1)
     if [ -z "$exe" ] || [ ! -x "$exe" ]; then
-        echo "memcheck: could not build tests/$1.rs" >&2
+        echo "memcheck: could not build the test target $1" >&2
         cargo test --workspace --profile fast-release --test "$1" --no-run >&2
         exit 1
     fi
@@ -76,19 +78,18 @@ fi
 
 # NULL, foreign and freed pointers to every entry point: a dereference of
 # one would be an invalid read here.
-exe=$(test_exe fmi_foreign_pointers)
-echo "memcheck: $exe"
+exe=$(test_exe fmi)
+echo "memcheck: $exe foreign_pointers::"
 status=0
-memcheck "$exe" --test-threads=1 || status=$?
+memcheck "$exe" foreign_pointers:: --test-threads=1 || status=$?
 echo "memcheck: foreign pointers, valgrind exit $status"
 if [ "$status" -ne 0 ]; then
     exit "$status"
 fi
 
 # Model Exchange life cycles: the ME state machine, bad calls, FMU states.
-exe=$(test_exe fmi_me_calls)
-echo "memcheck: $exe"
+echo "memcheck: $exe me_calls::"
 status=0
-memcheck "$exe" --test-threads=1 || status=$?
+memcheck "$exe" me_calls:: --test-threads=1 || status=$?
 echo "memcheck: model exchange, valgrind exit $status"
 exit "$status"

@@ -63,10 +63,14 @@ if [ "$cross" -eq 1 ]; then
     step "paper protocol on linux64, win64 (wine), aarch64-linux (qemu): same bits"
     bash scripts/cross/run-paper-platforms.sh "$target/fmu-binaries/binaries"
     step "the FMI Rust tests on the shipped linux64 .so (zigbuilt, glibc 2.17)"
+    # The suites (modules) of tests/fmi/ run here: bad_calls, derivatives,
+    # guard_rails, lifecycle, me_calls, me_run, state, state_machine (the
+    # skipped ones: the crate's Rust items, no .so, or not run here so far),
+    # and tests/fmi_reload.rs.
     SMA_ACTUATOR_LIBRARY="$target/fmu-binaries/binaries/linux64/SmaBipennateActuator.so" \
-        cargo test --workspace --profile fast-release --test fmi_bad_calls --test fmi_derivatives \
-        --test fmi_guard_rails --test fmi_lifecycle --test fmi_me_calls --test fmi_me_run \
-        --test fmi_reload --test fmi_state --test fmi_state_machine
+        cargo test --workspace --profile fast-release --test fmi --test fmi_reload -- \
+        --skip foreign_pointers:: --skip getters:: --skip golden_state:: --skip me_limits:: \
+        --skip me_load:: --skip readme_variables:: --skip signatures:: --skip support_rng::
     step "the package's Rust tests for win64 under wine"
     bash scripts/cross/test-win64-wine.sh
     step "package every platform"

@@ -9,18 +9,23 @@
 //! and is used through the reloaded library, independent of the new one.
 //! Two copies are two libraries: each refuses the other's handles.
 //!
-//! Each test loads the library itself (not `fmi_support::fmu()`, which would
+//! Each test loads the library itself (not `support::fmu()`, which would
 //! hold it loaded) and they run one at a time.
+//!
+//! A test binary of its own on purpose, not a module of `tests/fmi/`: an
+//! unload is only one if nothing else in the process holds the library,
+//! and the suites there share the one `support::fmu()` keeps loaded.
 
-mod fmi_support;
+#[path = "support/mod.rs"]
+mod support;
 
 use fmi2_importer::types::{fmi2Component, fmi2Error, fmi2OK, fmi2Status};
 use fmi2_importer::{Fmu, Functions, Instance};
-use fmi_support::{library_path, GUID, OUTPUTS};
 use sma_actuator::fmi2::variables::vr;
 use sma_model::protocol::Protocol;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+use support::{library_path, GUID, OUTPUTS};
 
 /// The ambient temperature (K) an idle instance stays at (the start value).
 const AMBIENT: f64 = 298.15;

@@ -12,16 +12,22 @@
 //! `SMA_LOAD_STEPS` steps (default 10⁵ = 100 s, 4 heating cycles; the full
 //! run is 10⁷ = 2.8 h: `SMA_LOAD_STEPS=10000000 cargo test --release
 //! --test hardening_load -- --nocapture`).
+//!
+//! A test binary of its own on purpose, not a module of `tests/hardening/`:
+//! the resident set it watches is the whole process's, which any test
+//! running beside it (allocating, or starting threads with their own malloc
+//! arenas) would grow.
 
 #![cfg(unix)]
 
-mod fmi_support;
+#[path = "support/mod.rs"]
+mod support;
 
 use fmi2_importer::Status;
-use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
 use std::f64::consts::PI;
 use std::time::Instant;
+use support::*;
 
 const H: f64 = 1e-3;
 const ON: f64 = 10.0;
@@ -29,10 +35,7 @@ const PERIOD: f64 = 25.0;
 const VOLTS: f64 = 7.0;
 
 fn steps() -> u64 {
-    std::env::var("SMA_LOAD_STEPS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(100_000)
+    env_number("SMA_LOAD_STEPS", 100_000)
 }
 
 /// Resident set size of this process (kB), from /proc/self/status.

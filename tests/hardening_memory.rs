@@ -10,21 +10,24 @@
 //! → FMU states → terminate → free.
 //!
 //! `SMA_MEMCHECK_CYCLES` cycles (default 100; the script passes its own).
+//!
+//! A test binary of its own on purpose, not a module of `tests/hardening/`:
+//! `free_instance_frees_the_states_it_allocated` compares the C heap in use
+//! (`mallinfo2`, every thread's arena) before and after, which the
+//! allocations of any other suite running beside it would move.
 
 #![cfg(unix)]
 
-mod fmi_support;
+#[path = "support/mod.rs"]
+mod support;
 
 use fmi2_importer::{Options, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::types::*;
 use sma_actuator::fmi2::variables::{vr, NUMBER_OF_EVENT_INDICATORS, STATES};
+use support::*;
 
 fn cycles() -> u64 {
-    std::env::var("SMA_MEMCHECK_CYCLES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(100)
+    env_number("SMA_MEMCHECK_CYCLES", 100)
 }
 
 /// One importer's session with one instance. Returns a checksum of the

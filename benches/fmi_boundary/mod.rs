@@ -25,20 +25,8 @@ unsafe extern "C" fn quiet(
 }
 
 fn callbacks() -> fmi2CallbackFunctions {
-    type Fixed =
-        unsafe extern "C" fn(*mut libc::c_void, fmi2String, fmi2Status, fmi2String, fmi2String);
-    type Variadic = unsafe extern "C" fn(
-        *mut libc::c_void,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    );
-    // SAFETY: the FMU calls its logger with no variadic arguments.
-    let logger = unsafe { std::mem::transmute::<Fixed, Variadic>(quiet as Fixed) };
     fmi2CallbackFunctions {
-        logger: Some(logger),
+        logger: fmi2_importer::variadic_logger(quiet),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,

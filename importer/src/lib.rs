@@ -193,14 +193,17 @@ unsafe extern "C" fn collect(
     }
 }
 
-fn logger() -> fmi2CallbackLogger {
-    type Fixed = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-    );
+/// A logger callback with FMI's five fixed parameters, none variadic.
+pub type FixedLogger =
+    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String);
+
+/// `logger` as FMI's variadic `fmi2CallbackLogger`, sound for an FMU that
+/// passes no variadic arguments (see the crate doc). The one such cast of
+/// the workspace: the FMU's own tests and benches, whose callback structs
+/// are of the FMU's declaration of the C types, use it too (a function
+/// pointer type is structural: their `fmi2CallbackLogger` is this one; were
+/// the two declarations to part, those uses would stop compiling).
+pub fn variadic_logger(logger: FixedLogger) -> fmi2CallbackLogger {
     type Variadic = unsafe extern "C" fn(
         fmi2ComponentEnvironment,
         fmi2String,
@@ -210,7 +213,7 @@ fn logger() -> fmi2CallbackLogger {
         ...
     );
     // SAFETY: see the module doc: same fixed arguments, none variadic.
-    Some(unsafe { std::mem::transmute::<Fixed, Variadic>(collect) })
+    Some(unsafe { std::mem::transmute::<FixedLogger, Variadic>(logger) })
 }
 
 /// A loaded FMU binary.
@@ -320,7 +323,11 @@ impl Fmu {
     pub fn instantiate_with(&self, options: &Options) -> Result<Instance<'_>, Vec<LogMessage>> {
         let sink = Arc::new(LogSink::default());
         let callbacks = Box::new(fmi2CallbackFunctions {
-            logger: if options.logger { logger() } else { None },
+            logger: if options.logger {
+                variadic_logger(collect)
+            } else {
+                None
+            },
             allocateMemory: None,
             freeMemory: None,
             stepFinished: None,

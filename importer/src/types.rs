@@ -1,7 +1,7 @@
 //! The C types of the FMI 2.0 headers (fmi2TypesPlatform.h,
 //! fmi2FunctionTypes.h) as an importer sees them: the importer's own
 //! declaration, independent of any FMU's (the FMU's tests check that the
-//! two agree, `tests/fmi_signatures.rs` at the workspace root).
+//! two agree, `tests/fmi/signatures.rs` at the workspace root).
 
 #![allow(non_camel_case_types, non_snake_case)]
 

@@ -10,7 +10,8 @@
 #
 # Usage: scripts/cross/test-win64-wine.sh [CARGO TEST ARGS...]
 #   default: --tests (every integration and unit test of the package); e.g.
-#   `--test fmi_lifecycle` for one suite, `-- --test-threads=1` to pass on.
+#   `--test fmi -- lifecycle::` for one suite (a module of tests/fmi/),
+#   `-- --test-threads=1` to pass on.
 # Environment: CARGO_TARGET_DIR, MANIFEST_PATH as in build-fmu-binaries.sh.
 # Builds without LTO (tests, not the shipped DLL). Exit status: cargo's.
 set -euo pipefail

@@ -624,20 +624,9 @@ mod tests {
 
     #[test]
     fn a_panic_becomes_fatal_and_a_log_line() {
-        type Fixed =
-            unsafe extern "C" fn(*mut libc::c_void, fmi2String, fmi2Status, fmi2String, fmi2String);
-        type Variadic = unsafe extern "C" fn(
-            *mut libc::c_void,
-            fmi2String,
-            fmi2Status,
-            fmi2String,
-            fmi2String,
-            ...
-        );
-        // SAFETY: called with no variadic arguments (see importer docs).
-        let logger = unsafe { std::mem::transmute::<Fixed, Variadic>(record as Fixed) };
+        // The test importer's cast of a fixed-argument logger (a dev-dependency).
         let functions = fmi2CallbackFunctions {
-            logger: Some(logger),
+            logger: fmi2_importer::variadic_logger(record),
             allocateMemory: None,
             freeMemory: None,
             stepFinished: None,

@@ -1,6 +1,6 @@
 //! The C types of the FMI 2.0 headers (fmi2TypesPlatform.h,
 //! fmi2FunctionTypes.h) of the exported functions (the importer in `importer/`
-//! keeps its own copy, pinned to this one by `tests/fmi_signatures.rs`).
+//! keeps its own copy, pinned to this one by `tests/fmi/signatures.rs`).
 
 #![allow(non_camel_case_types, non_snake_case)]
 

@@ -1,7 +1,7 @@
 //! What the fuzzer found, as plain tests.
 
-use crate::fmi_support::{self, OUTPUTS};
 use crate::harness::spec_of;
+use crate::support::{self, OUTPUTS};
 use sma_actuator::fmi2::variables::{vr, VARIABLES};
 
 /// Found by the fuzzer (sequence 47225 of the default seed, Co-Simulation only:
@@ -14,7 +14,7 @@ use sma_actuator::fmi2::variables::{vr, VARIABLES};
 #[test]
 fn extreme_finite_parameters_never_give_non_finite_outputs_with_ok() {
     use fmi2_importer::Status;
-    use fmi_support::initializing;
+    use support::initializing;
     let observed: Vec<u32> = VARIABLES
         .iter()
         .filter(|v| v.type_name == "Real" && matches!(v.causality, "output" | "local"))
@@ -63,7 +63,7 @@ fn extreme_finite_parameters_never_give_non_finite_outputs_with_ok() {
 #[test]
 fn huge_directional_seed_never_gives_non_finite_with_ok() {
     use fmi2_importer::Status;
-    let i = fmi_support::initializing("seed");
+    let i = support::initializing("seed");
     match i.directional_derivative(&[vr::STRESS], &[vr::LOAD_FORCE], &[-f64::MAX]) {
         Ok(v) => assert!(v[0].is_finite(), "fmi2OK with dvUnknown = {}", v[0]),
         Err(s) => assert_ne!(s, Status::Fatal),
@@ -77,7 +77,7 @@ fn huge_directional_seed_never_gives_non_finite_with_ok() {
 #[test]
 fn huge_input_derivative_never_gives_non_finite_output_rates_with_ok() {
     use fmi2_importer::Status;
-    let mut i = fmi_support::ready("rate");
+    let mut i = support::ready("rate");
     if i.set_real_input_derivatives(&[vr::LOAD_FORCE], &[1], &[f64::MAX]) != Status::Ok {
         return; // rejected: fine
     }
@@ -109,7 +109,7 @@ fn huge_input_derivative_never_gives_non_finite_output_rates_with_ok() {
 #[test]
 fn completed_integrator_step_at_a_limit_never_discards() {
     use fmi2_importer::Status;
-    let mut i = fmi_support::me_instance("limit");
+    let mut i = support::me_instance("limit");
     assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.set_integer(&[vr::LIMIT_ACTION], &[2]), Status::Ok);
@@ -151,12 +151,12 @@ fn completed_integrator_step_at_a_limit_never_discards() {
 /// causality = input and variability = continuous"): `load_force` is
 /// declared such an input, but fmi2SetReal of it in Continuous-Time Mode is
 /// an fmi2Error ("a load step belongs in Event Mode"). Fixed: the FMU
-/// takes it there and has the step event take it up (tests/fmi_me_load.rs).
+/// takes it there and has the step event take it up (tests/fmi/me_load.rs).
 #[test]
 fn a_continuous_input_is_settable_in_continuous_time_mode() {
     use fmi2_importer::Status;
     let spec = spec_of(vr::LOAD_FORCE).unwrap();
-    let mut i = fmi_support::me_continuous("load");
+    let mut i = support::me_continuous("load");
     let s = i.set_real(&[vr::LOAD_FORCE], &[0.5]);
     assert!(
         s != Status::Error || spec.variability != "continuous",

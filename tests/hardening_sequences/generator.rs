@@ -1,18 +1,18 @@
 //! The generator: the fuzzer's RNG and the seeded sequences of ops (which
 //! function, which slot, which component, the seed of the arguments).
 
-use crate::fmi_support::rng::SplitMix64;
 use crate::model::{Func, Interface, CO_SIMULATION, MODEL_EXCHANGE};
+use crate::support::rng::{seeded, Rng as _, SplitMix64};
 
-/// The crate's SplitMix64 (the same on every machine), with the helpers the
-/// fuzzer draws from. `below` is a plain modulo: the recorded sequence
-/// numbers depend on this exact stream.
+/// SplitMix64 (`rand_xoshiro`'s, the same on every machine), with the
+/// helpers the fuzzer draws from. `below` is a plain modulo: the recorded
+/// sequence numbers depend on this exact stream.
 #[derive(Clone)]
 pub(crate) struct Rng(SplitMix64);
 
 impl Rng {
     pub(crate) fn new(seed: u64) -> Self {
-        Rng(SplitMix64::new(seed))
+        Rng(seeded(seed))
     }
     pub(crate) fn next(&mut self) -> u64 {
         self.0.next_u64()

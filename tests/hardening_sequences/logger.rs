@@ -31,8 +31,9 @@ pub(crate) unsafe fn text_of(p: *const c_char) -> String {
     }
 }
 
-/// The logger with the five fixed parameters (see src/importer.rs: sound
-/// for a caller that passes no variadic arguments, as this FMU does).
+/// The logger with the five fixed parameters (cast by
+/// `fmi2_importer::variadic_logger`: sound for a caller that passes no
+/// variadic arguments, as this FMU does).
 unsafe extern "C" fn on_log(
     env: fmi2ComponentEnvironment,
     _instance: fmi2String,
@@ -54,23 +55,7 @@ unsafe extern "C" fn on_log(
 }
 
 pub(crate) fn logger() -> fmi2CallbackLogger {
-    type Fixed = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-    );
-    type Variadic = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    );
-    // SAFETY: same fixed arguments; the FMU passes no variadic ones.
-    Some(unsafe { std::mem::transmute::<Fixed, Variadic>(on_log) })
+    fmi2_importer::variadic_logger(on_log)
 }
 
 /// The log categories enabled, mirrored from the FMU's rules (status

@@ -58,12 +58,19 @@
 //! and checks the properties), [`shrinker`] (replay and shrink a failing
 //! sequence), [`runner`] (the parallel run with its watchdog), [`bugs`]
 //! (what the fuzzer found, as plain tests).
+//!
+//! A test binary of its own on purpose, not a module of `tests/hardening/`:
+//! scripts/fuzz.sh builds and runs it by name (`--test hardening_sequences`,
+//! sized by `SMA_FUZZ_*`), its runner takes every core with workers of its
+//! own, and its watchdog aborts the whole process when a sequence runs past
+//! `SMA_FUZZ_TIMEOUT`: a hang it finds must not take other suites down with
+//! it, nor their load make a slow sequence look like a hang.
 
 // The C names of the FMI headers (fmi2OK, ...) are kept.
 #![allow(non_upper_case_globals)]
 
-#[path = "../fmi_support/mod.rs"]
-mod fmi_support;
+#[path = "../support/mod.rs"]
+mod support;
 
 mod bugs;
 mod figures;

@@ -7,17 +7,11 @@ use crate::generator::{sequence, Op, Split, SLOTS};
 use crate::harness::{fresh_reference, run_sequence, Failed, Harness};
 use crate::model::Interface;
 use crate::shrinker::shrink;
+use crate::support::env_number;
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
-
-pub(crate) fn env_u64(name: &str, default: u64) -> u64 {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.trim().parse().ok())
-        .unwrap_or(default)
-}
 
 /// The run's settings, from the environment (see the crate doc).
 struct Config {
@@ -38,20 +32,20 @@ struct Config {
 impl Config {
     fn from_env() -> Self {
         Config {
-            cases: env_u64("SMA_FUZZ_CASES", 1000),
-            max_len: env_u64("SMA_FUZZ_LEN", 40).max(1) as usize,
-            base: env_u64("SMA_FUZZ_SEED", 0x5a4d_4655_5a5a_0005),
-            verbose: env_u64("SMA_FUZZ_VERBOSE", 0) != 0,
-            threads: env_u64(
+            cases: env_number::<u64>("SMA_FUZZ_CASES", 1000),
+            max_len: env_number::<u64>("SMA_FUZZ_LEN", 40).max(1) as usize,
+            base: env_number::<u64>("SMA_FUZZ_SEED", 0x5a4d_4655_5a5a_0005),
+            verbose: env_number::<u64>("SMA_FUZZ_VERBOSE", 0) != 0,
+            threads: env_number::<u64>(
                 "SMA_FUZZ_THREADS",
                 std::thread::available_parallelism().map_or(1, |n| n.get() as u64),
             )
             .max(1),
-            timeout: env_u64("SMA_FUZZ_TIMEOUT", 60),
+            timeout: env_number::<u64>("SMA_FUZZ_TIMEOUT", 60),
             only: std::env::var("SMA_FUZZ_ONLY")
                 .ok()
                 .and_then(|v| v.parse::<u64>().ok()),
-            keep_going: env_u64("SMA_FUZZ_KEEP_GOING", 0) != 0,
+            keep_going: env_number::<u64>("SMA_FUZZ_KEEP_GOING", 0) != 0,
             split: Split::from_env(),
         }
     }

@@ -141,7 +141,7 @@ fn a_building_day_gives_a_verdict() {
         "{out}"
     );
     // 15 min from 08:00 and 17:00: 6 V stays within, 7 V passes yield
-    // 24.5 s into the first pulse (tests/fmi_me_limits.rs: 24.46 s).
+    // 24.5 s into the first pulse (tests/fmi/me_limits.rs: 24.46 s).
     assert!(
         out.contains("| 6 | 15 min at 08:00, 17:00 daily | 195.8 | 103.8 | 26.4, 25.0 | none (within the envelope) |"),
         "{out}"

@@ -12,10 +12,10 @@ mod states;
 mod values;
 
 use crate::figures::Figures;
-use crate::fmi_support::{fmu, GUID, OUTPUTS};
 use crate::generator::{Comp, Op, Rng, What, FOREIGN_WORDS, MAX_BYTES, MAX_STATES, SLOTS};
 use crate::logger::*;
 use crate::model::{interface_of, Func, Interface, CO_SIMULATION, MODEL_EXCHANGE};
+use crate::support::{fmu, GUID, OUTPUTS};
 pub(crate) use args::*;
 pub(crate) use exchange::{fresh_reference_me, reference_run_me, Memory};
 use fmi2_importer::types::*;

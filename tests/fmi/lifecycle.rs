@@ -1,10 +1,8 @@
 //! The FMU binary driven as an importer would: the full life cycle, start
 //! values, logging, reset, several instances side by side.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::{Options, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::types::fmi2LastSuccessfulTime;
 use sma_actuator::fmi2::variables::{vr, Var, VARIABLES};
 use sma_actuator::fmi2::MODEL_DESCRIPTION_XML;

@@ -10,8 +10,10 @@
 //! needs to see.
 
 use sma_actuator::fmi2::ffi::*;
+use sma_actuator::fmi2::machine::Call as FmiCall;
 use sma_actuator::fmi2::types::*;
 use sma_actuator::fmi2::variables::{vr, GUID};
+use std::collections::BTreeSet;
 use std::ffi::{CStr, CString};
 use std::ptr;
 use std::sync::Mutex;
@@ -37,20 +39,8 @@ fn lines_of(name: &str) -> usize {
 }
 
 fn callbacks() -> fmi2CallbackFunctions {
-    type Fixed =
-        unsafe extern "C" fn(*mut libc::c_void, fmi2String, fmi2Status, fmi2String, fmi2String);
-    type Variadic = unsafe extern "C" fn(
-        *mut libc::c_void,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    );
-    // SAFETY: the FMU calls its logger with no variadic arguments.
-    let logger = unsafe { std::mem::transmute::<Fixed, Variadic>(record as Fixed) };
     fmi2CallbackFunctions {
-        logger: Some(logger),
+        logger: fmi2_importer::variadic_logger(record),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,
@@ -134,7 +124,7 @@ impl Bad {
     }
 }
 
-/// Every exported function that takes a component, called on `c` with
+/// Every exported function that takes a component (both interfaces), called on `c` with
 /// otherwise valid arguments; the status of each (fmi2FreeInstance: OK).
 unsafe fn every_function(c: fmi2Component, state: fmi2FMUstate) -> Vec<(&'static str, fmi2Status)> {
     let vrs = [vr::WIRE_TEMPERATURE];
@@ -143,6 +133,8 @@ unsafe fn every_function(c: fmi2Component, state: fmi2FMUstate) -> Vec<(&'static
     let (mut slot, mut size, mut bytes) = (state, 0usize, [0 as fmi2Byte; 16]);
     let mut out_state: fmi2FMUstate = ptr::null_mut();
     let (mut status, mut t) = (fmi2OK, 0.0);
+    let mut flag = 0;
+    let mut info: fmi2EventInfo = std::mem::zeroed();
     let bytes_in = bytes.as_ptr();
     let r = vrs.as_ptr();
     let mut out = vec![
@@ -221,6 +213,37 @@ unsafe fn every_function(c: fmi2Component, state: fmi2FMUstate) -> Vec<(&'static
             "fmi2GetStringStatus",
             fmi2GetStringStatus(c, fmi2PendingStatus, &mut string[0]),
         ),
+        ("fmi2SetTime", fmi2SetTime(c, 0.0)),
+        (
+            "fmi2SetContinuousStates",
+            fmi2SetContinuousStates(c, one.as_ptr(), 1),
+        ),
+        (
+            "fmi2GetDerivatives",
+            fmi2GetDerivatives(c, real.as_mut_ptr(), 1),
+        ),
+        (
+            "fmi2GetEventIndicators",
+            fmi2GetEventIndicators(c, real.as_mut_ptr(), 1),
+        ),
+        (
+            "fmi2GetContinuousStates",
+            fmi2GetContinuousStates(c, real.as_mut_ptr(), 1),
+        ),
+        (
+            "fmi2GetNominalsOfContinuousStates",
+            fmi2GetNominalsOfContinuousStates(c, real.as_mut_ptr(), 1),
+        ),
+        ("fmi2EnterEventMode", fmi2EnterEventMode(c)),
+        ("fmi2NewDiscreteStates", fmi2NewDiscreteStates(c, &mut info)),
+        (
+            "fmi2EnterContinuousTimeMode",
+            fmi2EnterContinuousTimeMode(c),
+        ),
+        (
+            "fmi2CompletedIntegratorStep",
+            fmi2CompletedIntegratorStep(c, 1, &mut boolean[0], &mut flag),
+        ),
     ];
     assert!(out_state.is_null(), "no state made for a bad component");
     assert_eq!(slot, state, "the slot is left alone");
@@ -241,7 +264,12 @@ fn every_function_taking_a_component_rejects_null_foreign_and_freed_ones() {
     pointers.push(("NULL", ptr::null_mut()));
     for (what, c) in pointers {
         let statuses = unsafe { every_function(c, live_state) };
-        assert_eq!(statuses.len(), 31, "31 functions take a component");
+        let names: BTreeSet<&str> = statuses.iter().map(|s| s.0).collect();
+        let table: BTreeSet<&str> = FmiCall::ALL.iter().map(|c| c.name()).collect();
+        assert_eq!(
+            names, table,
+            "every function of the table that takes a component"
+        );
         for (name, status) in statuses {
             assert_eq!(
                 status,

@@ -1,4 +1,7 @@
-//! Shared by the tests/fmi_*.rs suites: finds and loads the cdylib that
+//! Shared by the FMU's test binaries (tests/fmi/, tests/hardening/,
+//! tests/hardening_sequences/ and the suites kept alone, each declaring it
+//! with `#[path = "../support/mod.rs"] mod support;` or, at the top of
+//! tests/, `#[path = "support/mod.rs"]`): finds and loads the cdylib that
 //! `cargo test` built, and drives instances into each state.
 
 #![allow(dead_code)] // each suite uses a part
@@ -49,6 +52,15 @@ pub fn library_path() -> PathBuf {
                 target.display()
             )
         })
+}
+
+/// The number the environment variable `name` holds, else `default` (the
+/// suites' sizes: `SMA_LOAD_STEPS`, `SMA_FUZZ_CASES`, ...).
+pub fn env_number<T: std::str::FromStr>(name: &str, default: T) -> T {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or(default)
 }
 
 /// The FMU binary, loaded once per test process.
@@ -127,6 +139,16 @@ pub fn assert_last(i: &Instance, status: Status, parts: &[&str]) {
 
 /// Every Real output, by value reference (generated: a new output is in it).
 pub use sma_actuator::fmi2::variables::REAL_OUTPUTS as OUTPUTS;
+
+/// The outputs a Model Exchange run is compared on (with the
+/// Co-Simulation run, or another Model Exchange run), by value reference.
+pub const ME_OUTPUTS: [u32; 5] = [
+    vr::MUSCLE_FORCE,
+    vr::WIRE_TEMPERATURE,
+    vr::STRESS,
+    vr::STROKE,
+    vr::MARTENSITE_FRACTION,
+];
 
 /// Steps `i` from `t0` by `h` `n` times at `volts`; returns the outputs
 /// after each step (as bits, for exact comparisons).

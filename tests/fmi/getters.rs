@@ -2,10 +2,8 @@
 //! among the variables it reads (outputs, energies, der(...)): values read
 //! together are bit-identical to the same values read one by one.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::Instance;
-use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
 
 const DERIVATIVES: [u32; 4] = [

@@ -43,6 +43,22 @@ macro_rules! same_fields {
     };
 }
 
+/// The importer resolves exactly the functions of the FMU's one table: none
+/// missing (an untested export), none extra (a name the FMU lacks).
+#[test]
+fn the_importer_binds_the_functions_of_the_table() {
+    let imported: std::collections::BTreeSet<&str> = Functions::NAMES
+        .iter()
+        .chain(fmi2_importer::ModelExchangeFunctions::NAMES)
+        .copied()
+        .collect();
+    let table: std::collections::BTreeSet<&str> = sma_actuator::fmi2::machine::FUNCTIONS
+        .iter()
+        .map(|f| f.0)
+        .collect();
+    assert_eq!(imported, table);
+}
+
 #[test]
 fn the_callback_structs_have_one_layout() {
     use exported::fmi2CallbackFunctions as E;

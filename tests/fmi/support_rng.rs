@@ -1,15 +1,14 @@
-//! The fuzzers' SplitMix64 (tests/fmi_support/rng.rs) gives the stream of the
-//! studies' one: the first values below are those of
-//! `sma_actuator_tools::studies::sampling::SplitMix64`, whose own test pins
-//! the same ones (for seed 0 the reference C implementation's).
+//! The fuzzers' SplitMix64 (tests/support/rng.rs: `rand_xoshiro`'s, seeded
+//! with the seed as its state) gives the reference C implementation's
+//! stream at the fuzzers' seeds: the recorded sequence numbers of the
+//! fuzzers depend on it. (The studies' sampling draws the same generator,
+//! `sma_actuator_tools::studies::sampling`, whose own tests pin seed 0 too
+//! and the sweep's seed.)
 
-#[path = "fmi_support/rng.rs"]
-mod rng;
-
-use rng::SplitMix64;
+use crate::support::rng::{seeded, Rng as _};
 
 fn first(seed: u64) -> [u64; 3] {
-    let mut r = SplitMix64::new(seed);
+    let mut r = seeded(seed);
     [r.next_u64(), r.next_u64(), r.next_u64()]
 }
 
@@ -23,7 +22,7 @@ fn the_fuzzers_draw_the_studies_stream() {
             0x06C4_5D18_8009_454F
         ]
     );
-    // The seeds of tests/hardening_sequences/ and hardening_state.rs.
+    // The seeds of tests/hardening_sequences/ and tests/hardening/state.rs.
     assert_eq!(
         first(0x5eed),
         [

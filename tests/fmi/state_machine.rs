@@ -2,10 +2,8 @@
 //! Co-Simulation table (section 4.2.4) forbids it, fmi2Error and a log
 //! line naming the function and the state; where it allows it, no such line.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::{Instance, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
 
 /// The states an instance of this (synchronous) FMU can be driven into.

@@ -5,10 +5,8 @@
 //! (the FMU's own Radau solver) within 0.1 %, and the same sequence of
 //! branch switches.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::{Instance, Rk4, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::variables::{vr, NUMBER_OF_EVENT_INDICATORS, STATES};
 
 const NX: usize = 4;
@@ -17,13 +15,6 @@ const NZ: usize = 5;
 const ON: f64 = 10.0;
 const STOP: f64 = 25.0;
 const H: f64 = 1e-3;
-const OUTPUTS: [u32; 5] = [
-    vr::MUSCLE_FORCE,
-    vr::WIRE_TEMPERATURE,
-    vr::STRESS,
-    vr::STROKE,
-    vr::MARTENSITE_FRACTION,
-];
 
 /// Sets the voltage in an event at the current time (as an importer does at
 /// an input step), back into Continuous-Time Mode.
@@ -40,7 +31,7 @@ fn voltage_event(i: &mut Instance, volts: f64) {
 /// the 0.01 s grid, branch sequence).
 fn model_exchange_run() -> (Vec<Vec<f64>>, Vec<i32>) {
     let mut i = me_continuous("me-rk4");
-    let mut samples = vec![i.get_real(&OUTPUTS).unwrap()];
+    let mut samples = vec![i.get_real(&ME_OUTPUTS).unwrap()];
     let mut branches = vec![0];
     let cfg = Rk4 {
         nx: NX,
@@ -56,7 +47,7 @@ fn model_exchange_run() -> (Vec<Vec<f64>>, Vec<i32>) {
             branches.push(branch);
         }
         if k % 10 == 0 {
-            samples.push(i.get_real(&OUTPUTS).unwrap());
+            samples.push(i.get_real(&ME_OUTPUTS).unwrap());
         }
     };
     voltage_event(&mut i, 7.0);
@@ -74,14 +65,14 @@ fn model_exchange_run() -> (Vec<Vec<f64>>, Vec<i32>) {
 
 fn co_simulation_run() -> (Vec<Vec<f64>>, Vec<i32>) {
     let mut i = ready("cs");
-    let mut samples = vec![i.get_real(&OUTPUTS).unwrap()];
+    let mut samples = vec![i.get_real(&ME_OUTPUTS).unwrap()];
     let mut branches = vec![0];
     for k in 0..(STOP / 0.01).round() as usize {
         let t = k as f64 * 0.01;
         let v = if t < ON - 1e-9 { 7.0 } else { 0.0 };
         assert_eq!(i.set_real(&[vr::VOLTAGE], &[v]), Status::Ok);
         assert_eq!(i.do_step(t, 0.01, true), Status::Ok);
-        samples.push(i.get_real(&OUTPUTS).unwrap());
+        samples.push(i.get_real(&ME_OUTPUTS).unwrap());
         let branch = i.get_integer(&[vr::TRANSFORMATION_BRANCH]).unwrap()[0];
         if branch != *branches.last().unwrap() {
             branches.push(branch);

@@ -9,10 +9,8 @@
 //! step late; through the test importer's RK4 master the run ends where
 //! the same step set in Event Mode leads.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::{Instance, MeEvent, Rk4, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
 
 const NX: usize = 4;
@@ -22,13 +20,6 @@ const LOAD: f64 = 5.0;
 /// The load step during heating at 7 V, and the end of the run.
 const STEP: f64 = 5.0;
 const STOP: f64 = 10.0;
-const OUTPUTS: [u32; 5] = [
-    vr::MUSCLE_FORCE,
-    vr::WIRE_TEMPERATURE,
-    vr::STRESS,
-    vr::STROKE,
-    vr::MARTENSITE_FRACTION,
-];
 const CFG: Rk4 = Rk4 {
     nx: NX,
     nz: NZ,
@@ -56,7 +47,7 @@ fn sampled(i: &mut Instance) -> (Vec<Vec<f64>>, Vec<MeEvent>) {
         .integrate_rk4(STEP, STOP, CFG, |i, _| {
             k += 1;
             if k % 10 == 0 {
-                samples.push(i.get_real(&OUTPUTS).unwrap());
+                samples.push(i.get_real(&ME_OUTPUTS).unwrap());
             }
         })
         .unwrap();
@@ -87,12 +78,12 @@ fn load_set_in_event_mode() -> Vec<Vec<f64>> {
 fn load_set_in_continuous_time_mode() -> Vec<Vec<f64>> {
     let mut i = heated_to_step("ct-mode");
     let dx = i.get_derivatives(NX).unwrap();
-    let y = i.get_real(&OUTPUTS).unwrap();
+    let y = i.get_real(&ME_OUTPUTS).unwrap();
     assert_eq!(i.set_real(&[vr::LOAD_FORCE], &[LOAD]), Status::Ok);
     assert_eq!(i.get_real(&[vr::LOAD_FORCE]).unwrap(), [LOAD]);
     // Until the event: the load in force at the last event, bit for bit.
     assert_eq!(i.get_derivatives(NX).unwrap(), dx);
-    assert_eq!(i.get_real(&OUTPUTS).unwrap(), y);
+    assert_eq!(i.get_real(&ME_OUTPUTS).unwrap(), y);
     let (samples, events) = sampled(&mut i);
     let first = events.first().expect("the event the step asks for");
     assert!(first.asked_by_step, "{first:?}");
@@ -107,7 +98,7 @@ fn load_set_in_continuous_time_mode() -> Vec<Vec<f64>> {
 /// its largest magnitude there.
 fn largest_differences(a: &[Vec<f64>], b: &[Vec<f64>]) -> Vec<f64> {
     assert_eq!(a.len(), b.len());
-    (0..OUTPUTS.len())
+    (0..ME_OUTPUTS.len())
         .map(|k| {
             let scale = a.iter().map(|y| y[k].abs()).fold(0.0, f64::max);
             let diff = a.iter().zip(b).map(|(x, y)| (x[k] - y[k]).abs());

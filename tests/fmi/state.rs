@@ -1,10 +1,8 @@
 //! FMU states: saved and restored states continue bit-identically, in
 //! memory and through their byte form; bad bytes are rejected, never a crash.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::{Instance, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::fmu_state::fnv1a;
 use sma_actuator::fmi2::variables::vr;
 

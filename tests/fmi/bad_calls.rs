@@ -1,10 +1,8 @@
 //! Calls an importer should not make: each gets its status and a message
 //! that says what was wrong, and never a crash.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::{Options, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::types::*;
 use sma_actuator::fmi2::variables::vr;
 use std::ptr;

@@ -7,10 +7,8 @@
 //! (`Instance::integrate_rk4`), against the Co-Simulation side, whose own
 //! solver puts the crossing where a bisection of the step length finds it.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::{Instance, MeEvent, MeRun, Rk4, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::variables::{vr, NUMBER_OF_EVENT_INDICATORS};
 
 const NX: usize = 4;

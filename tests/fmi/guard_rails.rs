@@ -10,10 +10,8 @@
 //!   fmi2Warning once per crossing and `limit_exceeded` shows it;
 //! - stress above `yield_stress` (345 MPa) or below zero: the same.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::{Instance, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::types::{fmi2LastSuccessfulTime, fmi2Terminated};
 use sma_actuator::fmi2::variables::{vr, VARIABLES};
 

@@ -1,10 +1,8 @@
 //! Directional derivatives against central differences, output derivatives
 //! against finite differences in time, and interpolated (ramped) inputs.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::{Instance, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
 
 const INPUTS: [u32; 3] = [vr::VOLTAGE, vr::AMBIENT_TEMPERATURE, vr::LOAD_FORCE];

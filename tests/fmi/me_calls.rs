@@ -3,10 +3,8 @@
 //! outside the model's domain. Every bad call gets fmi2Error or fmi2Discard
 //! with a message, never a crash.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::{Instance, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
 
 const NX: usize = 4;
@@ -117,7 +115,7 @@ fn nan_states_are_an_error_and_states_outside_the_domain_a_discard() {
 
 /// A load step makes the stress jump at an event: set in Continuous-Time
 /// Mode it waits (the state unchanged) for the event the integrator step
-/// asks for (tests/fmi_me_load.rs runs it); set in Event Mode it acts in
+/// asks for (tests/fmi/me_load.rs runs it); set in Event Mode it acts in
 /// fmi2NewDiscreteStates.
 #[test]
 fn a_load_step_jumps_the_stress_at_an_event() {

@@ -3,13 +3,11 @@
 //! by this one and continue bit-identically, or are refused as
 //! docs/versions.md says.
 //!
-//! `SMA_WRITE_GOLDEN_STATES=1 cargo test --test fmi_golden_state` writes this
-//! version's files (`<case>-<version>.state`, `.expected`) for a release.
+//! `SMA_WRITE_GOLDEN_STATES=1 cargo test --test fmi golden_state::` writes
+//! this version's files (`<case>-<version>.state`, `.expected`) for a release.
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::{Instance, Status};
-use fmi_support::*;
 use sma_actuator::fmi2::fmu_state::{fnv1a, HEADER};
 use sma_actuator::fmi2::snapshot::FORMAT;
 use sma_actuator::fmi2::variables::{vr, NUMBER_OF_EVENT_INDICATORS, STATES};

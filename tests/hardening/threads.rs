@@ -8,10 +8,8 @@
 //! branches, with a state saved, serialized and restored half way.
 //! `SMA_THREADS_STEPS` steps of 10 ms per instance (default 4000 = 40 s).
 
-mod fmi_support;
-
+use crate::support::*;
 use fmi2_importer::Status;
-use fmi_support::*;
 use sma_actuator::fmi2::variables::vr;
 use std::sync::Barrier;
 
@@ -22,10 +20,7 @@ const H: f64 = 0.01;
 const HEAT: f64 = 10.0;
 
 fn steps() -> usize {
-    std::env::var("SMA_THREADS_STEPS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(4000)
+    env_number("SMA_THREADS_STEPS", 4000)
 }
 
 /// Everything one instance gives: the outputs after every step (as bits),

@@ -14,22 +14,17 @@
 //!
 //! `SMA_STATE_FUZZ_CASES` scales the random parts (default 2000).
 
-mod fmi_support;
-
+use crate::support::rng::{seeded, Rng as _, SplitMix64};
+use crate::support::*;
 use fmi2_importer::{Instance, Status};
-use fmi_support::rng::SplitMix64;
-use fmi_support::*;
 use sma_actuator::fmi2::fmu_state::{fnv1a, HEADER, MAGIC};
 use sma_actuator::fmi2::variables::{vr, VARIABLES};
 
 fn cases() -> u64 {
-    std::env::var("SMA_STATE_FUZZ_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(2000)
+    env_number("SMA_STATE_FUZZ_CASES", 2000)
 }
 
-/// The crate's SplitMix64, seeded: the same bytes on every run.
+/// SplitMix64 (`rand_xoshiro`'s), seeded: the same bytes on every run.
 struct Rng(SplitMix64);
 
 impl Rng {
@@ -190,7 +185,7 @@ fn every_single_bit_flip_is_rejected() {
 fn multiple_bit_flips_and_byte_changes_are_rejected() {
     let mut i = ready("flips");
     let states = valid_states();
-    let mut rng = Rng(SplitMix64::new(0x5eed_0005));
+    let mut rng = Rng(seeded(0x5eed_0005));
     let mut t = Tally::default();
     for k in 0..cases() {
         let (what, bytes) = &states[k as usize % states.len()];
@@ -217,7 +212,7 @@ fn multiple_bit_flips_and_byte_changes_are_rejected() {
 fn random_bytes_are_rejected() {
     let mut i = ready("random");
     let (_, valid) = &valid_states()[0];
-    let mut rng = Rng(SplitMix64::new(0xbad_b17e5));
+    let mut rng = Rng(seeded(0xbad_b17e5));
     let mut t = Tally::default();
     for k in 0..cases() {
         let n = rng.below(2 * valid.len());
