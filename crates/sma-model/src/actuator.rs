@@ -419,11 +419,15 @@ impl Actuator {
     }
 
     /// [`Self::outputs`] and [`Self::energy`] from one evaluation of the model.
+    // inline (and the two it calls): the FMU's step calls it once per step
+    // from its own crate, which inlines across crates only what says so.
+    #[inline]
     pub fn outputs_and_energy(&self) -> (Outputs, EnergyBalance) {
         let p = self.point_now();
         (self.outputs_of(&p), self.energy_at(p.fraction.xi))
     }
 
+    #[inline]
     fn energy_at(&self, xi: f64) -> EnergyBalance {
         EnergyBalance {
             electrical: self.state[slot::ELECTRICAL_ENERGY],
@@ -444,6 +448,7 @@ impl Actuator {
             .expect("accepted states have an equilibrium")
     }
 
+    #[inline]
     fn outputs_of(&self, p: &Point) -> Outputs {
         let sigma = self.state[slot::STRESS] * STRESS_SCALE;
         let [a_s, a_f, m_s, m_f] = self.model.transformation.modified_temperatures(sigma);

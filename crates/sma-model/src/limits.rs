@@ -114,6 +114,7 @@ pub struct Indicators {
 
 impl Indicators {
     /// The indicators of `y` at `voltage` for the limits in `p`.
+    #[inline]
     pub fn of(p: &Parameters, y: &Outputs, voltage: f64) -> Self {
         Self::at(p, y.wire_temperature, y.stress, voltage)
     }
@@ -138,6 +139,7 @@ impl Indicators {
 
     /// The limits crossed (an indicator below zero). NaN counts as crossed,
     /// so a non-finite state is never inside the envelope.
+    #[inline]
     pub fn crossed(&self) -> LimitSet {
         let pairs = [
             (Limit::Yield, self.yield_margin),
@@ -158,6 +160,8 @@ pub fn voltage_exceeded(p: &Parameters, voltage: f64) -> bool {
 }
 
 /// The limits `y` (at `voltage`) crosses for the limits in `p`.
+// inline (with Indicators::of, crossed): the FMU checks every step.
+#[inline]
 pub fn check(p: &Parameters, y: &Outputs, voltage: f64) -> LimitSet {
     Indicators::of(p, y, voltage).crossed()
 }

@@ -63,6 +63,9 @@ pub(super) struct Proposal {
 
 impl Proposal {
     /// Fewer Newton iterations, bolder step.
+    // inline (as the other non-generic helpers of the generic step): the
+    // step is instantiated in the caller's crate, which inlines only these.
+    #[inline]
     pub(super) fn new(err: f64, newton_iters: u32, h: f64) -> Self {
         let fac = SAFETY.min(SAFETY_ITERS / f64::from(newton_iters + 2 * MAX_NEWTON_ITERS));
         let raw = err.sqrt().sqrt() / fac;
@@ -220,6 +223,7 @@ impl<const N: usize> Radau5<N> {
 }
 
 /// The plan for `remaining` from `t` with candidate `hc` (see [`Radau5::plan`]).
+#[inline]
 pub(super) fn plan_with(remaining: f64, hc: f64, t: f64) -> Plan {
     let (h, lands) = split(remaining, hc, t);
     Plan {
@@ -231,6 +235,7 @@ pub(super) fn plan_with(remaining: f64, hc: f64, t: f64) -> Plan {
 
 /// `remaining` in steps of at most about `hc` (see [`Radau5::plan`]): the
 /// first step's size and whether it lands.
+#[inline]
 fn split(remaining: f64, hc: f64, t: f64) -> (f64, bool) {
     if remaining <= hc * LAND_SLACK {
         return (remaining, true);
