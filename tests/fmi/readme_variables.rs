@@ -2,7 +2,7 @@
 //! can drift: every variable of `modelDescription/variables.toml` (through the
 //! generated Rust table) has its row, with the same causality, type and unit.
 
-use sma_actuator::fmi2::variables::VARIABLES;
+use sma_actuator::fmi2::variables::{VariableSpec, VARIABLES};
 
 fn readme_rows() -> Vec<Vec<String>> {
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
@@ -22,6 +22,19 @@ fn readme_rows() -> Vec<Vec<String>> {
         .collect()
 }
 
+/// The README row of a variable, as it should read.
+fn row_of(v: &VariableSpec) -> String {
+    format!(
+        "| `{}` | {} | {} | {} | {} | {} |",
+        v.name,
+        v.causality,
+        v.type_name,
+        v.unit.unwrap_or(""),
+        v.start.unwrap_or(""),
+        v.description
+    )
+}
+
 #[test]
 fn the_readme_lists_every_variable_with_its_causality_type_and_unit() {
     let rows = readme_rows();
@@ -29,11 +42,22 @@ fn the_readme_lists_every_variable_with_its_causality_type_and_unit() {
         .iter()
         .filter(|v| v.causality != "independent")
         .collect();
-    assert_eq!(rows.len(), listed.len(), "one row per variable");
-    for (row, v) in rows.iter().zip(listed) {
-        assert_eq!(row[0], v.name);
-        assert_eq!(row[1], v.causality, "{}", v.name);
-        assert_eq!(row[2], v.type_name, "{}", v.name);
-        assert_eq!(row[3], v.unit.unwrap_or(""), "{}", v.name);
+    for (k, v) in listed.iter().enumerate() {
+        let row = rows.get(k);
+        let same = row.is_some_and(|r| {
+            r.len() >= 4
+                && r[0] == v.name
+                && r[1] == v.causality
+                && r[2] == v.type_name
+                && r[3] == v.unit.unwrap_or("")
+        });
+        assert!(
+            same,
+            "README.md's variable table, row {}: expected `{}`; paste this row there:\n{}",
+            k + 1,
+            v.name,
+            row_of(v)
+        );
     }
+    assert_eq!(rows.len(), listed.len(), "one row per variable, no other");
 }
