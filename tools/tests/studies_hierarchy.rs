@@ -5,7 +5,6 @@
 
 use sma_actuator_tools::studies::hierarchy::run_study;
 use sma_actuator_tools::studies::hierarchy_command::check_constraints;
-use sma_actuator_tools::studies::hierarchy_fit_command::FitArgs;
 use sma_actuator_tools::studies::{
     evaluate, run_hierarchy_command, HierarchyArgs, HierarchyStudy, LawOption,
 };
@@ -101,18 +100,15 @@ fn wire_length_current_and_prestress_are_what_the_study_fixes() {
 fn upper_levels_are_settable_per_level() {
     let args = HierarchyArgs {
         max_levels: 3,
-        total_wire_length: 1.0,
         level1_branches: 6,
         level1_angle_deg: 30.0,
         upper_branches: vec![3, 2, 2, 2],
         upper_angle_deg: vec![20.0],
-        voltage: 7.0,
         output_step: 0.05,
         relative_tolerance: RTOL,
-        constitutive_law: LawOption::Integrated,
         csv: "unused.csv".into(),
         plot: "unused.png".into(),
-        fit: FitArgs::default(),
+        ..HierarchyArgs::default()
     };
     let p = args.study().unwrap().parameters(3);
     assert_eq!(p.wire_count(), 6.0 * 3.0 * 2.0);
@@ -130,18 +126,11 @@ fn the_command_writes_the_table_and_the_plot() {
     let dir = std::env::temp_dir().join(format!("studies-hierarchy-{}", std::process::id()));
     let args = HierarchyArgs {
         max_levels: 2,
-        total_wire_length: 1.0,
-        level1_branches: 12,
-        level1_angle_deg: 40.0,
-        upper_branches: vec![2],
-        upper_angle_deg: vec![40.0],
-        voltage: 7.0,
         output_step: 0.1,
         relative_tolerance: 1e-6,
-        constitutive_law: LawOption::Integrated,
         csv: dir.join("h.csv"),
         plot: dir.join("h.png"),
-        fit: FitArgs::default(),
+        ..HierarchyArgs::default()
     };
     run_hierarchy_command(&args).unwrap();
     let csv = std::fs::read_to_string(dir.join("h.csv")).unwrap();
@@ -157,18 +146,12 @@ fn the_command_writes_the_table_and_the_plot() {
 fn the_chosen_law_reaches_every_level() {
     let args = |law| HierarchyArgs {
         max_levels: 5,
-        total_wire_length: 1.0,
-        level1_branches: 12,
-        level1_angle_deg: 40.0,
-        upper_branches: vec![2],
-        upper_angle_deg: vec![40.0],
-        voltage: 7.0,
         output_step: 0.1,
         relative_tolerance: 1e-6,
         constitutive_law: law,
         csv: "unused.csv".into(),
         plot: "unused.png".into(),
-        fit: FitArgs::default(),
+        ..HierarchyArgs::default()
     };
     let p = protocol();
     let paper = run_study(&args(LawOption::PaperRate).study().unwrap(), &p, 2, 1e-6);

@@ -97,6 +97,19 @@ pub struct HierarchyArgs {
     pub fit: FitArgs,
 }
 
+impl Default for HierarchyArgs {
+    /// The command line's defaults (the documented study), from the
+    /// declarations above.
+    fn default() -> Self {
+        #[derive(clap::Parser)]
+        struct Defaults {
+            #[command(flatten)]
+            args: HierarchyArgs,
+        }
+        <Defaults as clap::Parser>::parse_from(["hierarchy"]).args
+    }
+}
+
 impl HierarchyArgs {
     /// The study these options describe.
     pub fn study(&self) -> Result<HierarchyStudy, String> {

@@ -58,17 +58,14 @@ pub struct FitArgs {
 }
 
 impl Default for FitArgs {
-    /// The command line's defaults, fit off.
+    /// The command line's defaults (fit off), from the declarations above.
     fn default() -> Self {
-        Self {
-            fit_paper: false,
-            fit_branches: vec![2, 6],
-            fit_angles_deg: vec![40.0],
-            fit_min_wire_mm: 1.0,
-            fit_show: 5,
-            fit_preset: "table1".into(),
-            fit_csv: "out/hierarchy_fit.csv".into(),
+        #[derive(clap::Parser)]
+        struct Defaults {
+            #[command(flatten)]
+            fit: FitArgs,
         }
+        <Defaults as clap::Parser>::parse_from(["hierarchy"]).fit
     }
 }
 
