@@ -74,6 +74,14 @@ fn check(option: &str, ok: bool, rule: &str, value: impl Display) -> Result<(), 
     }
 }
 
+/// A group of options with the defaults its clap declarations give (an
+/// empty command line), so a `Default` needs no second copy of them.
+pub fn declared_defaults<T: clap::Args + clap::FromArgMatches>() -> T {
+    let command = T::augment_args(clap::Command::new("defaults"));
+    let matches = command.get_matches_from(["defaults"]);
+    T::from_arg_matches(&matches).expect("the declared defaults parse")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

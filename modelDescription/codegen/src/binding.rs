@@ -11,7 +11,7 @@
 //!   src/fmi2/variables.rs writes by hand, so a new one does not compile
 //!   until it says what the variable is.
 
-use super::outputs::{is_real_output, source, FEEDTHROUGH};
+use super::outputs::{self, is_real_output, source};
 use super::spec::{camel_case as camel, split_field, Interface, Variable};
 use std::fmt::Write;
 
@@ -71,17 +71,11 @@ fn arm(v: &Variable, row: &mut usize) -> String {
 }
 
 fn feedthrough(v: &Variable) -> String {
-    for dep in v.depends_on.iter().flatten() {
-        if let Some((input, suffix)) = FEEDTHROUGH.iter().find(|(i, _)| i == dep) {
-            let kind = if *input == "voltage" {
-                "Voltage"
-            } else {
-                "Load"
-            };
-            return format!("Feedthrough::{kind}(|s| s.{}_by_{suffix})", v.name);
-        }
+    match outputs::feedthrough(v) {
+        Some(("voltage", field)) => format!("Feedthrough::Voltage(|s| s.{field})"),
+        Some((_, field)) => format!("Feedthrough::Load(|s| s.{field})"),
+        None => "Feedthrough::None".into(),
     }
-    "Feedthrough::None".into()
 }
 
 /// A variable name as a Rust function name (`level[2].x` -> `level_2_x`).

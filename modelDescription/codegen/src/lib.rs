@@ -19,7 +19,7 @@ use std::path::Path;
 pub const SOURCE: &str = "modelDescription/variables.toml";
 
 /// Reads and checks the interface at `workspace/modelDescription/variables.toml`
-/// and tells cargo to rerun the build script when it (or this generator) changes.
+/// and tells cargo to rerun the build script when it changes.
 pub fn load(workspace: &Path) -> spec::Interface {
     let path = workspace.join(SOURCE);
     println!("cargo:rerun-if-changed={}", path.display());

@@ -33,17 +33,23 @@ pub fn source(v: &Variable) -> Option<(&str, &str)> {
     })
 }
 
+/// A Real output's direct feedthrough, if it has one: the input and the
+/// field of `InputSensitivities` that holds ∂output/∂input
+/// (`<output>_by_voltage`, `<output>_by_load`). One input at most (checked
+/// by [`output_structs`]).
+pub fn feedthrough(v: &Variable) -> Option<(&'static str, String)> {
+    let dep = v.depends_on.iter().flatten();
+    let found = dep
+        .filter_map(|d| FEEDTHROUGH.iter().find(|(i, _)| i == d))
+        .next();
+    found.map(|(input, suffix)| (*input, format!("{}_by_{suffix}", v.name)))
+}
+
 /// The outputs' direct feedthrough: (output, its sensitivity field, input).
 pub fn sensitivities(spec: &Interface) -> Vec<(&Variable, String, &str)> {
-    let mut out = Vec::new();
-    for v in spec.variables.iter().filter(|v| is_real_output(v)) {
-        for dep in v.depends_on.iter().flatten() {
-            if let Some((input, suffix)) = FEEDTHROUGH.iter().find(|(i, _)| i == dep) {
-                out.push((v, format!("{}_by_{suffix}", v.name), *input));
-            }
-        }
-    }
-    out
+    let outputs = spec.variables.iter().filter(|v| is_real_output(v));
+    let fed = outputs.filter_map(|v| feedthrough(v).map(|(input, field)| (v, field, input)));
+    fed.collect()
 }
 
 /// A Real output (not a state derivative, not an Integer).
@@ -97,7 +103,6 @@ pub fn output_structs(spec: &Interface) -> Result<String, String> {
         &mut out,
         "Outputs",
         "The outputs at one instant, in SI units.",
-        true,
         &fields,
         |v| (v.name.clone(), doc(v)),
     );
@@ -110,7 +115,6 @@ pub fn output_structs(spec: &Interface) -> Result<String, String> {
         &mut out,
         "OutputRates",
         "Time derivatives of the continuous outputs (for FMI output derivatives).",
-        true,
         &rated,
         |v| (v.name.clone(), format!("d({})/dt", v.name)),
     );
@@ -137,18 +141,13 @@ fn struct_of(
     out: &mut String,
     name: &str,
     about: &str,
-    serde: bool,
     fields: &[&Variable],
     line: impl Fn(&Variable) -> (String, String),
 ) {
-    let derive = if serde {
-        ", Serialize, Deserialize"
-    } else {
-        ""
-    };
     let _ = writeln!(
         out,
-        "/// {about}\n#[derive(Clone, Copy, Debug, PartialEq{derive})]\npub struct {name} {{"
+        "/// {about}\n#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]\n\
+         pub struct {name} {{"
     );
     for v in fields {
         let (field, text) = line(v);

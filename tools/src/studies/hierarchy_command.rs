@@ -101,12 +101,7 @@ impl Default for HierarchyArgs {
     /// The command line's defaults (the documented study), from the
     /// declarations above.
     fn default() -> Self {
-        #[derive(clap::Parser)]
-        struct Defaults {
-            #[command(flatten)]
-            args: HierarchyArgs,
-        }
-        <Defaults as clap::Parser>::parse_from(["hierarchy"]).args
+        options::declared_defaults()
     }
 }
 

@@ -60,12 +60,7 @@ pub struct FitArgs {
 impl Default for FitArgs {
     /// The command line's defaults (fit off), from the declarations above.
     fn default() -> Self {
-        #[derive(clap::Parser)]
-        struct Defaults {
-            #[command(flatten)]
-            fit: FitArgs,
-        }
-        <Defaults as clap::Parser>::parse_from(["hierarchy"]).fit
+        crate::options::declared_defaults()
     }
 }
 

@@ -19,6 +19,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint<const N: usize> {
     config: SolverConfig,
+    /// Derivable from `config`; kept so that format-5 states (0.2.0's) read
+    /// unchanged, and checked against it on restore.
     derived: Derived,
     h_cand: f64,
     first: bool,
