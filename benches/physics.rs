@@ -67,6 +67,7 @@ fn run(step: f64, params: Parameters) -> Figures {
             voltage: protocol.voltage_at(t),
             ambient_temperature: ambient,
             load_force: 0.0,
+            air_velocity: 0.0,
         };
         a.set_inputs(inputs).expect("finite");
         sink += a.outputs().muscle_force;
@@ -111,6 +112,7 @@ fn building(
             voltage: if on { 5.0 } else { 0.0 },
             ambient_temperature: 293.15 + 5.0 * (2.0 * std::f64::consts::PI * t / 86400.0).sin(),
             load_force: 0.0,
+            air_velocity: 0.0,
         };
         a.set_inputs(inputs).expect("finite");
         a.advance_to(t + step).expect("runs");

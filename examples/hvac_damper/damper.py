@@ -72,14 +72,23 @@ class Actuator:
     OUTPUTS = ["stroke", "wire_temperature", "muscle_force", "current", "power", "stress",
                "martensite_fraction"]
 
-    def __init__(self, unzipdir, md, name="actuator", parameters=None, start=0.0, law=None):
+    def __init__(self, unzipdir, md, name="actuator", parameters=None, start=0.0, law=None,
+                 start_inputs=None):
+        """`parameters` (and `start_inputs`, Real inputs whose value at
+        initialization matters, e.g. ambient_temperature) are set before
+        initialization, each by its FMI type: Integer parameters such as
+        `modules` with fmi2SetInteger, the others with fmi2SetReal."""
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        types = {v.name: v.type for v in md.modelVariables}
         self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
                              modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
         self.fmu.instantiate()
         self.fmu.setupExperiment(startTime=start)
-        for key, value in (parameters or {}).items():
-            self.fmu.setReal([self.vr[key]], [value])
+        for key, value in {**(parameters or {}), **(start_inputs or {})}.items():
+            if types[key] == "Integer":
+                self.fmu.setInteger([self.vr[key]], [int(value)])
+            else:
+                self.fmu.setReal([self.vr[key]], [float(value)])
         if law is not None:
             self.fmu.setInteger([self.vr["constitutive_law"]], [LAWS[law]])
         self.fmu.enterInitializationMode()

@@ -19,6 +19,13 @@ pub struct Settings {
     pub tolerance_set: bool,
 }
 
+/// The range of `relative_tolerance`: tighter than 1e-12 the integrator
+/// works at the rounding of its state; looser than 1e-3 the results drift
+/// visibly (at 0.5 the paper's cycle-2 peak force is 227.2 N, not 222.6 N).
+/// A tolerance given to fmi2SetupExperiment outside it is clamped to it
+/// with a warning.
+pub const TOLERANCE_RANGE: (f64, f64) = (1e-12, 1e-3);
+
 impl Settings {
     /// `params` with the FMU's own settings at zero (not yet their start
     /// values, which come from the variable table).

@@ -4,14 +4,15 @@
 
 use super::machine::{Interface, Mode};
 use super::outcome::{Failure, Outcome};
-use super::settings::{LimitAction, Settings};
+use super::settings::{LimitAction, Settings, TOLERANCE_RANGE};
 use super::small::Small;
 use super::variables::{binding, Binding, Input, Var, STATES};
-use radau5::float::positive_finite;
+use radau5::float::{positive_finite, Readable};
 use radau5::SolverConfig;
 use serde::{Deserialize, Serialize};
 use sma_model::actuator::exchange::{INDICATORS, STATES as NX};
 use sma_model::limits::{self, Limit, LimitSet};
+use sma_model::wire::Wire;
 use sma_model::{Actuator, Branch, EnergyBalance, Inputs, Outputs, Parameters};
 use std::borrow::Cow;
 use std::cmp::Ordering;
@@ -98,6 +99,7 @@ impl Simulation {
             voltage: 0.0,
             ambient_temperature: 0.0,
             load_force: 0.0,
+            air_velocity: 0.0,
         };
         let mut sim = Self {
             mode: Mode::Instantiated,
@@ -131,8 +133,14 @@ impl Simulation {
         sim
     }
 
-    /// fmi2SetupExperiment.
-    pub fn setup(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Outcome {
+    /// fmi2SetupExperiment; returns the warning text when the tolerance was
+    /// clamped to [`TOLERANCE_RANGE`].
+    pub fn setup(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Outcome<Option<String>> {
         if !start.is_finite() {
             return Err(Failure::error(format!(
                 "startTime must be finite, got {start}"
@@ -143,18 +151,26 @@ impl Simulation {
                 "stopTime {stop} is not a time after startTime {start}"
             )));
         }
-        if let Some(tol) = tolerance.filter(|t| !(*t > 0.0 && *t < 1.0)) {
+        if let Some(tol) = tolerance.filter(|t| !t.is_finite()) {
             return Err(Failure::error(format!(
-                "tolerance must lie in (0, 1), got {tol}"
+                "tolerance must be a finite number, got {tol}"
             )));
         }
-        if let (Some(tol), false) = (tolerance, self.settings.tolerance_set) {
+        let (lo, hi) = TOLERANCE_RANGE;
+        let clamped = tolerance.map(|t| t.clamp(lo, hi));
+        let warning = match (tolerance, clamped) {
+            (Some(t), Some(c)) if t != c => Some(format!(
+                "tolerance {t:e} is outside the integrator's range [{lo:e}, {hi:e}]; it runs at {c:e}"
+            )),
+            _ => None,
+        };
+        if let (Some(tol), false) = (clamped, self.settings.tolerance_set) {
             self.settings.relative_tolerance = tol;
         }
         self.start_time = start;
         self.time = start;
         self.stop_time = stop;
-        Ok(())
+        Ok(warning)
     }
 
     /// The Real values of `vars`.
@@ -432,6 +448,7 @@ impl Simulation {
                 r.ambient_temperature,
             ),
             ("load_force", u.load_force, r.load_force),
+            ("air_velocity", u.air_velocity, r.air_velocity),
         ] {
             if !v.is_finite() || !(rate.abs() <= MAX_INPUT_RATE) {
                 return Err(format!(
@@ -443,12 +460,7 @@ impl Simulation {
             return Ok(());
         };
         let s = &self.settings;
-        if !(s.relative_tolerance > 0.0 && s.relative_tolerance < 1.0) {
-            return Err(format!(
-                "`relative_tolerance` = {} is not in (0, 1)",
-                s.relative_tolerance
-            ));
-        }
+        check_tolerance(s.relative_tolerance)?;
         let p = &s.params;
         for (name, v) in [
             ("max_wire_temperature", p.max_wire_temperature),
@@ -520,7 +532,7 @@ impl Simulation {
         {
             return Err(Failure::error(format!(
                 "parameter `max_wire_temperature`: must be above the initial wire temperature \
-                 (ambient_temperature = {} K), got {} K",
+                 (the input ambient_temperature = {} K), got {} K",
                 params.ambient_temperature, params.max_wire_temperature
             )));
         }
@@ -534,6 +546,7 @@ impl Simulation {
                 )));
             }
         }
+        check_tolerance(s.relative_tolerance).map_err(Failure::error)?;
         let config = SolverConfig {
             rtol: s.relative_tolerance,
             // The state is in K, MPa and J: one tolerance fits all.
@@ -568,8 +581,10 @@ impl Simulation {
         if let Err(e) = a.advance_to(target - self.start_time) {
             self.actuator = Some(backup);
             return Err(Failure::discard(format!(
-                "the step from t = {} s to {target} s failed: {e}; the instance stays at t = {} s",
-                self.time, self.time
+                "the step from t = {} s to {} s failed: {e}; the instance stays at t = {} s",
+                Readable(self.time),
+                Readable(target),
+                Readable(self.time)
             )));
         }
         let (y, energy) = a.outputs_and_energy();
@@ -620,10 +635,11 @@ impl Simulation {
             .map(|l| limits::describe(l, p, y, voltage))
             .collect();
         Err(Failure::discard(format!(
-            "at t = {target} s {}; limit_action = discard: the instance stays at t = {} s and \
+            "at t = {} s, {}; limit_action = discard: the instance stays at t = {} s and \
              fmi2GetBooleanStatus(fmi2Terminated) is now true (no smaller step cures a limit)",
+            Readable(target),
             why.join("; "),
-            self.time
+            Readable(self.time)
         )))
     }
 
@@ -646,9 +662,9 @@ impl Simulation {
         ];
         if all.iter().any(|v| !v.is_finite()) {
             return Err(Failure::error(format!(
-                "the model gives a non-finite output at t = {target} s; the instance stays at \
-                 t = {} s",
-                self.time
+                "the model gives a non-finite output at t = {} s; the instance stays at t = {} s",
+                Readable(target),
+                Readable(self.time)
             )));
         }
         Ok(())
@@ -663,9 +679,9 @@ impl Simulation {
             .map(|l| limits::describe(l, p, y, voltage))
             .collect();
         format!(
-            "at t = {} s {}; limit_action = warn: the run goes on outside the model's validity \
+            "at t = {} s, {}; limit_action = warn: the run goes on outside the model's validity \
              (limit_exceeded = {}; warned once until the value is back within the limit)",
-            self.time,
+            Readable(self.time),
             why.join("; "),
             self.limit_exceeded.0
         )
@@ -685,17 +701,16 @@ impl Simulation {
             return None;
         }
         let p = &self.settings.params;
-        let l_over_a = p.total_wire_length() / p.wire_area();
-        let cold = v * v / (l_over_a * p.martensite_resistivity);
-        let hot = v * v / (l_over_a * p.austenite_resistivity);
-        let steady =
-            self.inputs.ambient_temperature + hot / (p.convection_coefficient * p.wire_surface());
+        let wire = Wire::new(p);
+        let cold = v * v / wire.resistance(1.0);
+        let hot = v * v / wire.resistance(0.0);
+        let steady = wire.steady_temperature(hot, &self.inputs);
         Some(format!(
-            "|voltage| = {} V is above max_voltage = {max} V, the limit of the model's validity: \
+            "{} is above max_voltage = {max} V, the limit of the model's validity: \
              V^2/R = {cold:.1} W into the cold (martensite) wire, a steady temperature of about \
              {steady:.0} K in austenite; the voltage is applied (warned once until |voltage| is \
              back within the limit)",
-            v.abs()
+            limits::voltage_phrase(p, v)
         ))
     }
 
@@ -840,4 +855,16 @@ fn wrong_type(var: Var, other: &str) -> Failure {
         "`{}` (vr {}) is {article} {}: use {other}",
         spec.name, spec.value_reference, spec.type_name
     ))
+}
+
+/// `relative_tolerance` within [`TOLERANCE_RANGE`], as a parameter's rule.
+fn check_tolerance(value: f64) -> Result<(), String> {
+    let (lo, hi) = TOLERANCE_RANGE;
+    if (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(format!(
+            "parameter `relative_tolerance`: must lie in [{lo:e}, {hi:e}], got {value:e}"
+        ))
+    }
 }

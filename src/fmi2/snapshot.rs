@@ -16,7 +16,7 @@ use sma_model::Inputs;
 
 /// The format version of [`Snapshot`]: what a serialized state's header
 /// carries, and the only one this build reads (docs/versions.md).
-pub const FORMAT: u32 = 5;
+pub const FORMAT: u32 = 6;
 
 /// Everything needed to continue a simulation bit-identically, in the order
 /// serde writes it.

@@ -36,12 +36,13 @@ pub struct VariableSpec {
 
 include!(concat!(env!("OUT_DIR"), "/variables.rs"));
 
-/// One of the three inputs.
+/// One of the inputs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Input {
     Voltage,
     AmbientTemperature,
     LoadForce,
+    AirVelocity,
 }
 
 impl Input {
@@ -51,6 +52,7 @@ impl Input {
             Input::Voltage => &mut inputs.voltage,
             Input::AmbientTemperature => &mut inputs.ambient_temperature,
             Input::LoadForce => &mut inputs.load_force,
+            Input::AirVelocity => &mut inputs.air_velocity,
         }
     }
 }

@@ -332,10 +332,43 @@ fn steps_past_the_stop_time() {
 }
 
 #[test]
+fn relative_tolerance_outside_its_range_is_refused_at_initialization() {
+    for bad in [0.5, 1e-2, 1e-13] {
+        let mut i = initializing("tolerance");
+        assert_eq!(i.set_real(&[vr::RELATIVE_TOLERANCE], &[bad]), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Error, "{bad}");
+        assert_last(
+            &i,
+            Status::Error,
+            &["parameter `relative_tolerance`: must lie in [1e-12, 1e-3], got"],
+        );
+    }
+}
+
+#[test]
 fn setup_experiment_arguments() {
+    // A master's tolerance outside the integrator's range is clamped to
+    // it, with a warning; a non-finite one is refused.
     let mut i = instance("setup");
-    assert_eq!(i.setup_experiment(Some(2.0), 0.0, None), Status::Error);
-    assert_last(&i, Status::Error, &["tolerance must lie in (0, 1)"]);
+    assert_eq!(i.setup_experiment(Some(0.5), 0.0, None), Status::Warning);
+    assert_last(
+        &i,
+        Status::Warning,
+        &["tolerance 5e-1 is outside the integrator's range [1e-12, 1e-3]; it runs at 1e-3"],
+    );
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.get_real(&[vr::RELATIVE_TOLERANCE]).unwrap(), vec![1e-3]);
+    let mut i = instance("setup");
+    assert_eq!(i.setup_experiment(Some(0.0), 0.0, None), Status::Warning);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.get_real(&[vr::RELATIVE_TOLERANCE]).unwrap(), vec![1e-12]);
+    let mut i = instance("setup");
+    assert_eq!(i.setup_experiment(Some(f64::NAN), 0.0, None), Status::Error);
+    assert_last(
+        &i,
+        Status::Error,
+        &["tolerance must be a finite number, got NaN"],
+    );
     let mut i = instance("setup");
     assert_eq!(i.setup_experiment(None, 1.0, Some(0.5)), Status::Error);
     assert_last(
@@ -498,4 +531,27 @@ fn a_refused_set_real_changes_nothing() {
 
 fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn huge_numbers_in_messages_are_in_scientific_notation() {
+    let mut i = ready("huge");
+    assert_eq!(i.do_step(0.0, 1e300, false), Status::Discard);
+    assert_last(
+        &i,
+        Status::Discard,
+        &["the step from t = 0 s to 1e300 s failed", "stopped at t = "],
+    );
+    let text = i.last_message().unwrap_or_default();
+    assert!(!text.contains("0000000000"), "{text}");
+}
+
+#[test]
+fn an_unphysical_ambient_at_initialization_is_called_an_input() {
+    let mut i = initializing("cold");
+    assert_eq!(i.set_real(&[vr::AMBIENT_TEMPERATURE], &[-5.0]), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Error);
+    let text = i.last_message().unwrap_or_default();
+    assert!(text.contains("input `ambient_temperature`"), "{text}");
+    assert!(!text.contains("parameter `ambient_temperature`"), "{text}");
 }

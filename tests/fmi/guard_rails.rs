@@ -98,9 +98,14 @@ fn negative_voltage_heats_as_the_positive_one() {
         plus.get_real(&OUTPUTS).unwrap(),
         minus.get_real(&OUTPUTS).unwrap(),
     );
+    let currents = [vr::CURRENT, vr::MODULE_CURRENT];
     for (k, (a, b)) in p.iter().zip(&m).enumerate() {
-        // OUTPUTS[6] is the current: V/R changes sign with V.
-        let b = if k == 6 { -b } else { *b };
+        // The currents, V/R, change sign with V.
+        let b = if currents.contains(&OUTPUTS[k]) {
+            -b
+        } else {
+            *b
+        };
         assert_eq!(a.to_bits(), b.to_bits(), "output {k}: {p:?} vs {m:?}");
     }
 }
@@ -153,9 +158,9 @@ fn over_temperature_discard_names_the_temperature_and_the_limit() {
     assert_eq!(i.do_step(1.0, 5.0, false), Status::Discard);
     let m = i.last_message().unwrap();
     for part in [
-        "at t = 6 s the wire temperature ",
+        "at t = 6 s, the wire temperature ",
         " K (",
-        "degC) is above max_wire_temperature = 330 K (56.9 degC)",
+        "degC) is above max_wire_temperature = 330 K (56.85 degC)",
         "limit_action = discard: the instance stays at t = 1 s",
     ] {
         assert!(m.contains(part), "`{m}` lacks `{part}`");
@@ -190,7 +195,7 @@ fn stress_beyond_yield_is_discarded_and_the_instance_stays() {
     let m = i.last_message().unwrap();
     for part in [
         "the wire stress ",
-        " MPa is beyond yield_stress = 60000000 Pa (60.0 MPa)",
+        " MPa is beyond yield_stress = 60 MPa",
         "the instance stays at t = ",
     ] {
         assert!(m.contains(part), "`{m}` lacks `{part}`");
@@ -222,12 +227,12 @@ fn a_load_beyond_yield_warns_at_once_and_the_next_step_is_discarded() {
     assert_eq!(i.set_real(&[vr::LOAD_FORCE], &[3000.0]), Status::Warning);
     let w = last_warning(&i);
     assert!(
-        w.contains("load_force = 3000 N") && w.contains("beyond yield_stress = 345000000 Pa"),
+        w.contains("load_force = 3000 N") && w.contains("beyond yield_stress = 345 MPa"),
         "{w}"
     );
     assert!(i.get_real(&[vr::STRESS]).unwrap()[0] > 345e6);
     assert_eq!(i.do_step(0.1, 0.1, false), Status::Discard);
-    assert_last(&i, Status::Discard, &["beyond yield_stress = 345000000 Pa"]);
+    assert_last(&i, Status::Discard, &["beyond yield_stress = 345 MPa"]);
 }
 
 #[test]

@@ -18,6 +18,7 @@
 mod support;
 
 mod bad_calls;
+mod convection;
 mod derivatives;
 mod foreign_pointers;
 mod getters;
@@ -28,6 +29,7 @@ mod me_calls;
 mod me_limits;
 mod me_load;
 mod me_run;
+mod pack;
 mod readme_variables;
 mod signatures;
 mod state;

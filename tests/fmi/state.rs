@@ -120,12 +120,12 @@ fn garbage_truncated_and_foreign_bytes_are_rejected() {
     longer.push(b' ');
     rejects(&longer, "the header says");
     let mut version = good.clone();
-    // A state of the previous format (version 4: no constitutive law in
-    // it) is refused, saying so.
-    version[8] = 4;
-    rejects(&version, "format version 4, this FMU reads version 5 only");
-    version[8] = 6;
-    rejects(&version, "format version 6");
+    // A state of the previous format (version 5: no air velocity and no
+    // convection model in it) is refused, saying so.
+    version[8] = 5;
+    rejects(&version, "format version 5, this FMU reads version 6 only");
+    version[8] = 7;
+    rejects(&version, "format version 7");
     let mut foreign = good.clone();
     foreign[12] ^= 1;
     rejects(&foreign, "another interface");

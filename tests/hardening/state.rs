@@ -8,8 +8,8 @@
 //! only exception: payloads whose checksum was fixed up on purpose, which
 //! are then checked to be usable without a panic or a non-finite output).
 //!
-//! The byte form (src/fmi2/fmu_state.rs, version 5): magic `SMAFMUS\0` (8),
-//! version u32 (5), FNV-1a 64 of the GUID (8), payload length u64 (8),
+//! The byte form (src/fmi2/fmu_state.rs, version 6): magic `SMAFMUS\0` (8),
+//! version u32 (6), FNV-1a 64 of the GUID (8), payload length u64 (8),
 //! FNV-1a 64 of the payload (8), payload (JSON).
 //!
 //! `SMA_STATE_FUZZ_CASES` scales the random parts (default 2000).
@@ -79,7 +79,7 @@ fn check_layout(bytes: &[u8]) {
     assert_eq!(&bytes[..8], b"SMAFMUS\0", "magic");
     assert_eq!(
         u32::from_le_bytes(bytes[8..12].try_into().unwrap()),
-        5,
+        6,
         "version"
     );
     assert_eq!(
@@ -250,7 +250,7 @@ fn wrong_magic_version_guid_and_lying_lengths_are_rejected() {
     for magic in [*b"SMAFMUS\x01", *b"smafmus\0", [0; 8], *b"\0SMAFMUS"] {
         set(0, &magic, "magic", &mut t);
     }
-    for version in [0u32, 1, 2, 3, 4, 6, 0x100, 1 << 31, u32::MAX] {
+    for version in [0u32, 1, 2, 3, 4, 5, 7, 0x100, 1 << 31, u32::MAX] {
         set(
             8,
             &version.to_le_bytes(),

@@ -24,8 +24,9 @@ BIN = pathlib.Path(os.environ.get("SMA_ACTUATOR_BIN", ROOT / "target/release/sma
 DAMPER = ROOT / "examples/hvac_damper/damper.py"
 SWEEP = ROOT / "examples/sweep_dask/sweep.py"
 
-#: A small sweep: 8 samples (two of them overheat, so the failed-sample
-#: handling is exercised too), on the native sweep's default grid.
+#: A small sweep: 8 samples (two of them overheat and one goes beyond
+#: yield, so the failed-sample handling and the FMU's limit warnings are
+#: exercised too), on the native sweep's default grid.
 SAMPLES, SEED, STEP = 8, 2022, 0.1
 
 
@@ -203,3 +204,100 @@ def test_dask_sweep_samples_like_the_native_sweep(fmu, native_sweep, tmp_path):
     for name, rho in zip(summary["factors"], summary["rho"]):
         assert rho == pytest.approx(printed[name], abs=5e-4 + 1e-12), name
     assert "LocalCluster of 2 threads" in stdout
+
+
+def test_dask_sweep_summarises_the_fmu_warnings(fmu, tmp_path):
+    # The failing samples make the FMU log a warning at each limit crossing
+    # (limit_action = warn). The script counts them by kind and quotes the
+    # first 3, instead of a [WARNING] line per message as fmpy's default
+    # logger prints (thousands for the default 2500 samples); --verbose
+    # prints them all.
+    def sweep(out, *args):
+        command = [sys.executable, SWEEP, "--fmu", fmu, "--workers", 2, "--threads",
+                   "--samples", SAMPLES, "--seed", SEED, "--out", out, *args]
+        proc = subprocess.run([str(a) for a in command], capture_output=True, text=True,
+                              timeout=120, cwd=ROOT)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+        counts = json.loads(pathlib.Path(str(out) + ".json").read_text())["fmu_messages"]
+        warning_lines = re.findall(r"^\s*\[WARNING\]", proc.stdout + proc.stderr, re.M)
+        return proc.stdout, sum(counts.values()), len(warning_lines)
+
+    stdout, logged, printed = sweep(tmp_path / "quiet")
+    assert logged > 3, stdout
+    assert re.search(rf"^FMU messages: {logged} from \d+ samples \(\d+ warning: ", stdout, re.M), stdout
+    assert f"--verbose prints all {logged}" in stdout
+    assert printed == 3, stdout
+    _, logged_verbose, printed_verbose = sweep(tmp_path / "verbose", "--verbose")
+    assert printed_verbose == logged_verbose == logged
+
+
+# --------------------------------------------------------------- building
+
+#: A small pack for the building-day example: 24 modules of 4 wires
+#: (0.51 mm, 250 mm), 2 in series on 24 V, behind a shield that lets 15 %
+#: of the duct velocity reach the wires, on a 0.25 -> 0.5 N m damper.
+BUILDING_DESIGN = {
+    "request": {"rotation_deg": 90, "torque_closed_Nm": 0.25, "torque_open_Nm": 0.5,
+                "friction_Nm": 0.05, "supply_voltage_V": 24},
+    "designs": [{"parameters": {"wire_diameter": 0.00051, "wire_length": 0.25, "branches": 4,
+                                "pennation_angle": 0.35, "modules": 24, "modules_in_series": 2,
+                                "convection_model": 2, "spring_stiffness": 900.0,
+                                "spring_predisplacement": 0.085, "shielding_factor": 0.15},
+                 "lever_ratio_rad_per_m": 3000.0, "figures": {}}],
+}
+
+
+def test_building_day_opens_cools_the_room_and_fails_safe(fmu, tmp_path):
+    # 6:30 to 8:30: the room starts at the 28 degC set-back, at 7:00 the
+    # set point steps to 24 degC and the room PI opens the damper; the
+    # pack's supply is cut at 8:00 for 600 s.
+    design = tmp_path / "designs.json"
+    design.write_text(json.dumps(BUILDING_DESIGN))
+    out = tmp_path / "building"
+    tables = tmp_path / "tables.md"
+    stdout = run([sys.executable, ROOT / "examples/hvac_damper/building.py", "--fmu", fmu,
+                  "--design", design, "--out", out, "--start-time", 23400, "--stop-time", 30600,
+                  "--power-cut", "8:600", "--output-interval", 1, "--steps", "0:0,10:90,200:0",
+                  "--steps-stop-time", 300, "--write-readme-tables", tables])
+    data = read_csv(str(out) + ".csv")
+    assert data.dtype.names[0] == "time"
+    assert {"room_temperature_degC", "blade_angle_deg", "air_velocity_m_per_s", "voltage_V",
+            "module_power_W", "ref_opening_1"} <= set(data.dtype.names)
+    t, angle = data["time"], data["blade_angle_deg"]
+    # The set-point step at 7:00 asks for fully open: the pack is past 80
+    # deg within 30 s (the stroke-time model takes 0.8 * 120 s = 96 s).
+    asked = t[np.argmax(data["opening_setpoint_1"] > 0.9)]
+    assert asked == pytest.approx(25200.0, abs=2.0)
+    assert np.any((t <= asked + 30.0) & (angle > 80.0)), "the pack did not open within 30 s"
+    assert data["ref_opening_1"][np.searchsorted(t, asked + 30.0)] < 0.3
+    # The duct velocity at the damper (300 mm, air at 1.2 kg/m3) is what
+    # the wires see: over 4 m/s with the damper fully open.
+    velocity = data["air_velocity_m_per_s"]
+    np.testing.assert_allclose(velocity, data["mass_flow_kg_per_s"] / (1.2 * np.pi * 0.15**2))
+    assert velocity[(t > asked + 60) & (t < 26500)].min() > 4.0
+    # The room cools toward the set point and does not undershoot it by much.
+    room = data["room_temperature_degC"]
+    assert room[np.searchsorted(t, 28700.0)] < room[np.searchsorted(t, 25200.0)] - 2.0
+    assert room[t >= 25200.0].min() > 23.0
+    # Power cut at 8:00: 0 V throughout, the return spring closes the blade
+    # by cooling the wires, within 20 s.
+    cut = (t >= 28800.0) & (t < 29400.0)
+    assert np.all(data["voltage_V"][cut] == 0.0) and np.all(data["powered_1"][cut] == 0.0)
+    summary = json.loads((tmp_path / "building_summary.json").read_text())["day"]
+    assert summary["angle_at_cut_deg"] > 20.0
+    assert summary["close_time_s"] is not None and summary["close_time_s"] < 20.0
+    assert np.all(angle[(t >= 28820.0) & (t < 29400.0)] < 1.0)
+    # Energy positive and finite, the wire under the controller's limit.
+    assert 0.0 < summary["energy_MJ"] < 1e3 and np.isfinite(summary["energy_MJ"])
+    assert data["wire_temperature_degC"].max() < 120.0
+    # The transient test: the pack opens to 90 % of 90 deg well before the
+    # stroke-time model (0.9 * 120 s).
+    steps = read_csv(str(out) + "_steps.csv")
+    ts = steps["time"]
+    pack90 = ts[np.argmax(steps["blade_angle_deg"] > 81.0)] - 10.0
+    ref90 = ts[np.argmax(steps["ref_blade_angle_deg"] > 81.0)] - 10.0
+    assert pack90 < 30.0 and ref90 == pytest.approx(108.0, abs=0.5)
+    assert "power cut" in stdout
+    assert "| the day |" in tables.read_text()
+    for png in (str(out) + ".png", str(out) + "_steps.png"):
+        assert pathlib.Path(png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -289,6 +289,44 @@ pub fn infer_platforms(bytes: &[u8]) -> Result<Vec<Platform>, Unreadable> {
         .collect())
 }
 
+/// The newest glibc release an ELF shared library requires, read from its
+/// `.gnu.version_r` as the `glibc` check reads it (`None`: no `GLIBC_x.y`
+/// at all): what `sma-actuator package` writes in the documentation, so
+/// the page says what the binary needs, not what the platform aims at.
+pub fn glibc_needed(bytes: &[u8]) -> Result<Option<Version>, Unreadable> {
+    match kind(bytes)? {
+        FileKind::Elf64 => elf::glibc_needed(bytes),
+        _ => Err(Unreadable(format!(
+            "{}, not a 64-bit ELF file",
+            what_is(bytes)?
+        ))),
+    }
+}
+
+/// The minimum macOS each slice of a Mach-O file declares, by architecture
+/// as Apple names it (`x86_64`, `arm64`), read as the `min-os` check reads
+/// it: for the documentation `sma-actuator package` writes.
+pub fn macos_min(bytes: &[u8]) -> Result<Vec<(&'static str, Option<Version>)>, Unreadable> {
+    match kind(bytes)? {
+        FileKind::MachO64 | FileKind::MachOFat32 | FileKind::MachOFat64 => {
+            Ok(macho::min_macos(bytes)?
+                .into_iter()
+                .map(|(a, v)| (arch_name(BinaryFormat::MachO, a), v))
+                .collect())
+        }
+        _ => Err(Unreadable(format!(
+            "{}, not a Mach-O file",
+            what_is(bytes)?
+        ))),
+    }
+}
+
+/// The architecture of `p` as its platform's tools write it (`x86_64`,
+/// `aarch64`, `arm64` on the Mac), for text that names the platform.
+pub fn arch_label(p: &Platform) -> &'static str {
+    arch_name(p.format, p.arch)
+}
+
 /// What the binary of `p` must be, for messages.
 pub fn describe(p: &Platform) -> String {
     let format = match p.format {

@@ -12,4 +12,5 @@
 pub mod binary_check;
 pub mod options;
 pub mod package;
+pub mod sizing;
 pub mod studies;

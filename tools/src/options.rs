@@ -60,6 +60,14 @@ pub fn acute_deg(option: &str, value: f64) -> Result<(), String> {
     )
 }
 
+/// A relative tolerance within the FMU's `relative_tolerance` range
+/// ([`sma_actuator::fmi2::TOLERANCE_RANGE`]).
+pub fn tolerance(option: &str, value: f64) -> Result<(), String> {
+    let (lo, hi) = sma_actuator::fmi2::TOLERANCE_RANGE;
+    let ok = (lo..=hi).contains(&value);
+    check(option, ok, &format!("must lie in [{lo:e}, {hi:e}]"), value)
+}
+
 /// `value` must not exceed `limit`, the value of option `other`.
 pub fn at_most(option: &str, value: f64, other: &str, limit: f64) -> Result<(), String> {
     let rule = format!("must be at most {other} ({limit})");

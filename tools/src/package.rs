@@ -13,7 +13,8 @@
 //! Entries are deflated, named with `/` separators and stamped with the zip
 //! epoch (1980-01-01), so the same parts always give the same bytes.
 
-use crate::binary_check::Platform;
+use crate::binary_check::{self, Platform, Unreadable, Version};
+use object::BinaryFormat;
 use sma_actuator::fmi2::variables::VariableSpec;
 use std::fmt::Write as _;
 use std::io::{self, Cursor, Read, Seek, Write};
@@ -183,14 +184,84 @@ pub const PAPER: &str = "K. L. Chaurasiya, A. Sri Harsha, Y. Sinha, B. Bhattacha
 Design and development of non-magnetic hierarchical actuator powered by shape memory alloy \
 based bipennate muscle. Scientific Reports 12, 10758 (2022), doi:10.1038/s41598-022-14848-w.";
 
-/// `documentation/index.html`: what the model is, the platforms of the
-/// binaries with the oldest system of each, every variable with its unit,
-/// start value and description, the modelling choices (an HTML fragment, or
-/// a placeholder) and the paper reference.
+/// What a packaged binary needs of the system it runs on, read from the
+/// binary itself rather than taken from the platform's target: a native
+/// build without the cross toolchains needs this machine's glibc, not the
+/// 2.17 of the portable one, and the page must say what was built.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Needs {
+    /// Linux: the newest glibc its symbol versions require (`None`: it
+    /// requires no `GLIBC_` version, any glibc will do).
+    Glibc(Option<Version>),
+    /// Mac: each slice's architecture (as Apple names it) and the minimum
+    /// macOS it declares (`None`: it declares none).
+    MacOs(Vec<(&'static str, Option<Version>)>),
+    /// Windows: nothing a binary states reliably (the PE header's OS version
+    /// is the linker's default); the platform's baseline, which the
+    /// `imports` check enforces, stands instead.
+    Windows,
+}
+
+/// One platform folder of the archive and what its binary needs.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Packaged {
+    pub platform: Platform,
+    pub needs: Needs,
+}
+
+/// What each binary going into the archive needs, read from its bytes with
+/// the readers of [`binary_check`] (the ones its checks use), so that
+/// `documentation/index.html` describes exactly the binaries it ships with.
+pub fn packaged(binaries: &[(Platform, &[u8])]) -> Result<Vec<Packaged>, Unreadable> {
+    binaries
+        .iter()
+        .map(|(platform, bytes)| {
+            let needs = match platform.format {
+                BinaryFormat::Elf => Needs::Glibc(binary_check::glibc_needed(bytes)?),
+                BinaryFormat::MachO => Needs::MacOs(binary_check::macos_min(bytes)?),
+                _ => Needs::Windows,
+            };
+            Ok(Packaged {
+                platform: *platform,
+                needs,
+            })
+        })
+        .collect()
+}
+
+/// The FMI interfaces `modelDescription.xml` declares, as the standard names
+/// them: the page lists what the archive's description offers, not a
+/// sentence that can drift from it.
+pub fn interfaces(model_description: &str) -> Vec<&'static str> {
+    [
+        ("<CoSimulation", "Co-Simulation"),
+        ("<ModelExchange", "Model Exchange"),
+    ]
+    .into_iter()
+    .filter(|(element, _)| model_description.contains(element))
+    .map(|(_, name)| name)
+    .collect()
+}
+
+/// `a`, `a and b`, `a, b and c`: a list in a sentence.
+fn and_list(items: &[&str]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => (*one).to_string(),
+        [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+    }
+}
+
+/// `documentation/index.html`: what the model is and the FMI interfaces
+/// its description declares, the platforms packaged with what each binary
+/// needs, every variable with its unit, start value and description, the
+/// modelling choices (an HTML fragment, or a placeholder) and the paper
+/// reference.
 pub fn documentation_html(
     vars: &[VariableSpec],
     guid: &str,
-    platforms: &[Platform],
+    interfaces: &[&str],
+    platforms: &[Packaged],
     modelling: Option<&str>,
 ) -> String {
     let mut h = String::new();
@@ -201,7 +272,17 @@ pub fn documentation_html(
         "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 6px}",
         "th{background:#eee}</style></head>\n<body>\n",
         "<h1>SmaBipennateActuator</h1>\n",
-        "<p>An FMI 2.0 model (Co-Simulation and Model Exchange) of a bipennate actuator driven by ",
+    ));
+    let kinds = match interfaces {
+        [] => String::new(),
+        names => format!(" ({})", and_list(names)),
+    };
+    let _ = write!(
+        h,
+        "<p>An FMI 2.0 model{kinds} of a bipennate actuator driven by ",
+        kinds = escape(&kinds)
+    );
+    h.push_str(concat!(
         "Joule-heated NiTi shape-memory-alloy wires: the voltage heats the wire, ",
         "the martensite turns to austenite, the wire contracts against a bias ",
         "spring and the arm delivers a muscle force and a stroke. Heat balance, ",
@@ -209,6 +290,13 @@ pub fn documentation_html(
         "constitutive law and bipennate kinematics are integrated by an implicit ",
         "Radau IIA solver that lands exactly on every communication point.</p>\n",
     ));
+    if !interfaces.is_empty() {
+        let _ = writeln!(
+            h,
+            "<p>FMI interfaces: {}, served by the one binary of each platform.</p>",
+            escape(&and_list(interfaces))
+        );
+    }
     let _ = writeln!(
         h,
         "<p>Model identifier <code>{MODEL_IDENTIFIER}</code>, GUID <code>{}</code>.</p>",
@@ -254,21 +342,69 @@ pub fn markdown_fragment(markdown: &str) -> String {
     out
 }
 
-/// The binaries in this archive and the oldest system each runs on.
-fn platforms_table(h: &mut String, platforms: &[Platform]) {
-    h.push_str("<h2>Platforms</h2>\n<table>\n<tr><th>folder</th><th>binary</th>");
-    h.push_str("<th>runs on</th></tr>\n");
+/// The binaries in this archive and what each needs: only the folders
+/// packaged, so a build without the cross toolchains names linux64 alone.
+fn platforms_table(h: &mut String, platforms: &[Packaged]) {
+    h.push_str("<h2>Platforms</h2>\n");
+    if platforms.is_empty() {
+        h.push_str("<p>This archive holds no binary.</p>\n");
+    } else {
+        h.push_str("<p>The binaries in this archive; what each needs was read from ");
+        h.push_str("the binary when it was packaged, after it passed the checks of ");
+        h.push_str("<code>sma-actuator check-binary</code>.</p>\n<table>\n");
+        h.push_str("<tr><th>folder</th><th>binary</th><th>runs on</th></tr>\n");
+    }
     for p in platforms {
         let _ = writeln!(
             h,
             "<tr><td><code>binaries/{}</code></td><td><code>{MODEL_IDENTIFIER}.{}</code></td><td>{}</td></tr>",
-            p.folder,
-            p.ext,
-            escape(p.min_os)
+            p.platform.folder,
+            p.platform.ext,
+            escape(&runs_on(p))
         );
     }
-    h.push_str("</table>\n<p>The licenses of the project and of what the binaries link ");
+    if !platforms.is_empty() {
+        h.push_str("</table>\n");
+    }
+    h.push_str("<p>The licenses of the project and of what the binaries link ");
     h.push_str("statically are in <code>documentation/licenses/</code>.</p>\n");
+}
+
+/// The "runs on" cell: the system and architecture of the platform and
+/// the versions read from its binary (no version typed here, so the page
+/// cannot promise a glibc or macOS the build did not target).
+fn runs_on(p: &Packaged) -> String {
+    let arch = binary_check::arch_label(&p.platform);
+    match &p.needs {
+        Needs::Glibc(Some(v)) => format!("Linux {arch} with glibc {v} or newer"),
+        Needs::Glibc(None) => {
+            format!("Linux {arch}, any glibc (the binary requires no GLIBC symbol version)")
+        }
+        Needs::MacOs(slices) => {
+            let each: Vec<String> = slices
+                .iter()
+                .map(|(a, min)| match min {
+                    Some(v) => format!("macOS {} or newer on {a}", macos_version(v)),
+                    None => format!("{a}: no minimum macOS declared"),
+                })
+                .collect();
+            format!(
+                "{} (one universal binary; built and checked, not run on a Mac)",
+                each.join(", ")
+            )
+        }
+        Needs::Windows => p.platform.min_os.to_string(),
+    }
+}
+
+/// A macOS version as Apple writes it: the load commands hold three
+/// numbers (`10.13.0`), the release is named by two (`10.13`, `11.0`).
+fn macos_version(v: &Version) -> String {
+    let mut text = v.to_string();
+    while text.matches('.').count() > 1 && text.ends_with(".0") {
+        text.truncate(text.len() - 2);
+    }
+    text
 }
 
 /// The causalities, in the order users look for them, with their headings.
@@ -391,10 +527,52 @@ mod tests {
         assert!(e.to_string().contains("nope.txt"));
     }
 
+    /// The platforms of a full build as the page generator gets them, with
+    /// versions a test chooses (none of them the platforms' own).
+    fn synthetic(folders: &[&str]) -> Vec<Packaged> {
+        let v = |s: &str| Some(s.parse::<Version>().unwrap());
+        folders
+            .iter()
+            .map(|f| {
+                let platform = crate::binary_check::platform(f).unwrap();
+                let needs = match platform.format {
+                    BinaryFormat::Elf => Needs::Glibc(v("2.17")),
+                    BinaryFormat::MachO => {
+                        Needs::MacOs(vec![("x86_64", v("10.13")), ("arm64", v("11.1"))])
+                    }
+                    _ => Needs::Windows,
+                };
+                Packaged { platform, needs }
+            })
+            .collect()
+    }
+
+    /// The page's Platforms section, up to the variables.
+    fn platforms_section(html: &str) -> &str {
+        let start = html.find("<h2>Platforms</h2>").unwrap();
+        let end = html.find("<h2>Variables</h2>").unwrap();
+        &html[start..end]
+    }
+
+    /// The `binaries/<folder>` the page names, in order.
+    fn named_folders(html: &str) -> Vec<&str> {
+        html.split("<code>binaries/")
+            .skip(1)
+            .filter_map(|rest| rest.split('<').next())
+            .collect()
+    }
+
     #[test]
     fn documentation_lists_variables_and_escapes() {
         let vars = sma_actuator::fmi2::variables::VARIABLES;
-        let html = documentation_html(vars, "{g}", &PLATFORMS, Some("<p>notes & more</p>"));
+        let all: Vec<&str> = PLATFORMS.iter().map(|p| p.folder).collect();
+        let html = documentation_html(
+            vars,
+            "{g}",
+            &["Co-Simulation"],
+            &synthetic(&all),
+            Some("<p>notes & more</p>"),
+        );
         for v in vars {
             assert!(
                 html.contains(&format!("<code>{}</code>", escape(v.name))),
@@ -404,17 +582,126 @@ mod tests {
         }
         assert!(html.contains("<p>notes & more</p>"));
         assert!(html.contains("bipennate muscle"));
-        for p in PLATFORMS {
-            assert!(
-                html.contains(&format!("binaries/{}", p.folder)),
-                "{}",
-                p.folder
-            );
-            assert!(html.contains(&escape(p.min_os)), "{}", p.min_os);
-        }
-        let placeholder = documentation_html(vars, "{g}", &PLATFORMS[..1], None);
+        assert_eq!(named_folders(&html), all);
+        let placeholder = documentation_html(vars, "{g}", &[], &synthetic(&all[..1]), None);
         assert!(placeholder.contains(MODELLING_PLACEHOLDER));
+        assert!(placeholder.contains("<p>An FMI 2.0 model of a bipennate"));
         assert_eq!(escape("a<b&\"c\""), "a&lt;b&amp;&quot;c&quot;");
+    }
+
+    /// linux64 needing 2.17, win64 and darwin64: each named with what it
+    /// needs, no other platform, no other glibc, both interfaces.
+    #[test]
+    fn page_names_the_packaged_platforms_and_nothing_else() {
+        let packaged = synthetic(&["linux64", "win64", "darwin64"]);
+        let both = ["Co-Simulation", "Model Exchange"];
+        let vars = sma_actuator::fmi2::variables::VARIABLES;
+        let html = documentation_html(vars, "{g}", &both, &packaged, None);
+        assert_eq!(named_folders(&html), ["linux64", "win64", "darwin64"]);
+        let section = platforms_section(&html);
+        for absent in ["aarch64-linux", "aarch64-darwin", "aarch64"] {
+            assert!(!section.contains(absent), "{absent} in {section}");
+        }
+        let linux = "Linux x86_64 with glibc 2.17 or newer";
+        assert!(section.contains(linux), "{section}");
+        assert_eq!(html.matches("glibc").count(), 1, "{html}");
+        assert!(section.contains(&escape(PLATFORMS[2].min_os)), "{section}");
+        let mac = "macOS 10.13 or newer on x86_64, macOS 11.1 or newer on arm64";
+        assert!(section.contains(mac), "{section}");
+        assert!(!section.contains("10.12") && !section.contains("11.0"));
+        assert!(
+            html.contains("FMI 2.0 model (Co-Simulation and Model Exchange)"),
+            "{html}"
+        );
+        assert!(html.contains("FMI interfaces: Co-Simulation and Model Exchange"));
+        let none = [Packaged {
+            platform: PLATFORMS[0],
+            needs: Needs::Glibc(None),
+        }];
+        let html = documentation_html(vars, "{g}", &both, &none, None);
+        assert!(html.contains("any glibc"), "{html}");
+    }
+
+    #[test]
+    fn interfaces_of_the_model_description() {
+        let xml = sma_actuator::fmi2::MODEL_DESCRIPTION_XML;
+        assert_eq!(interfaces(xml), ["Co-Simulation", "Model Exchange"]);
+        assert_eq!(
+            interfaces("<fmiModelDescription><ModelExchange/></fmiModelDescription>"),
+            ["Model Exchange"]
+        );
+        assert_eq!(and_list(&["a", "b", "c"]), "a, b and c");
+    }
+
+    /// A thin 64-bit Mach-O dylib of `cputype` holding one load command,
+    /// `LC_BUILD_VERSION` for macOS `minos` (0xXXXXYYZZ).
+    fn macho_slice(cputype: u32, minos: u32) -> Vec<u8> {
+        let words = [
+            0xfeed_facf, // MH_MAGIC_64
+            cputype,
+            0,
+            6,  // MH_DYLIB
+            1,  // ncmds
+            24, // sizeofcmds
+            0,
+            0,
+            0x32, // LC_BUILD_VERSION
+            24,
+            1, // PLATFORM_MACOS
+            minos,
+            minos,
+            0,
+        ];
+        words.iter().flat_map(|w: &u32| w.to_le_bytes()).collect()
+    }
+
+    /// The two slices in a universal file (32-bit fat header, big-endian).
+    fn universal(slices: &[(u32, Vec<u8>)]) -> Vec<u8> {
+        let mut fat: Vec<u8> = [0xcafe_babe_u32, slices.len() as u32]
+            .iter()
+            .flat_map(|w| w.to_be_bytes())
+            .collect();
+        let mut offset = 4096;
+        for (cputype, data) in slices {
+            for w in [*cputype, 0, offset, data.len() as u32, 12] {
+                fat.extend(w.to_be_bytes());
+            }
+            offset += 4096;
+        }
+        for (_, data) in slices {
+            fat.resize(fat.len().next_multiple_of(4096), 0);
+            fat.extend(data);
+        }
+        fat
+    }
+
+    #[test]
+    fn packaged_reads_the_minimum_macos_of_each_slice() {
+        const X86_64: u32 = 0x0100_0007;
+        const ARM64: u32 = 0x0100_000c;
+        let dylib = universal(&[
+            (X86_64, macho_slice(X86_64, 0x000a_0d00)),
+            (ARM64, macho_slice(ARM64, 0x000b_0100)),
+        ]);
+        let darwin = crate::binary_check::platform("darwin64").unwrap();
+        let got = packaged(&[(darwin, &dylib)]).unwrap();
+        let v = |s: &str| Some(s.parse::<Version>().unwrap());
+        let want = Needs::MacOs(vec![("x86_64", v("10.13")), ("arm64", v("11.1"))]);
+        assert_eq!(got[0].needs, want);
+        let text = runs_on(&got[0]);
+        assert!(
+            text.starts_with("macOS 10.13 or newer on x86_64, macOS 11.1 or newer on arm64"),
+            "{text}"
+        );
+        assert_eq!(macos_version(&"11.0.0".parse().unwrap()), "11.0");
+        assert_eq!(macos_version(&"10.12.1".parse().unwrap()), "10.12.1");
+    }
+
+    #[test]
+    fn packaged_reads_what_each_binary_needs() {
+        let windows = packaged(&[(PLATFORMS[2], b"MZ fake")]).unwrap();
+        assert_eq!(windows[0].needs, Needs::Windows);
+        assert!(packaged(&[(PLATFORMS[0], b"\x7fELF fake")]).is_err());
     }
 
     #[test]

@@ -33,13 +33,15 @@ fn s(p: &Path) -> &str {
 
 #[test]
 fn every_subcommand_has_help() {
-    let subcommands: [&[&str]; 6] = [
+    let subcommands: [&[&str]; 8] = [
         &["--help"],
         &["simulate", "--help"],
         &["package", "--help"],
         &["check-binary", "--help"],
         &["sweep", "--help"],
         &["hierarchy", "--help"],
+        &["envelope", "--help"],
+        &["size", "--help"],
     ];
     for sub in subcommands {
         let o = run(sub);
@@ -474,12 +476,20 @@ fn sweep_options_name_option_rule_and_value() {
     refused(&["sweep", "--samples", "-1"], &["--samples", "'-1'"]);
     refused(
         &["sweep", "--relative-tolerance", "-1"],
-        &["--relative-tolerance", "must be > 0", "got -1"],
+        &[
+            "--relative-tolerance",
+            "must lie in [1e-12, 1e-3]",
+            "got -1",
+        ],
     );
     // clap takes -1e-6 (no plain number) for a flag: `=` passes it.
     refused(
         &["sweep", "--relative-tolerance=-1e-6"],
-        &["--relative-tolerance", "must be > 0", "got -0.000001"],
+        &[
+            "--relative-tolerance",
+            "must lie in [1e-12, 1e-3]",
+            "got -0.000001",
+        ],
     );
     refused(
         &["sweep", "--output-step", "0"],
@@ -533,4 +543,56 @@ fn negative_voltage_needs_no_equals_sign() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(stdout(&o).contains("at -7 V"), "{}", stdout(&o));
+}
+
+#[test]
+fn cycles_set_the_end_and_a_stop_time_that_cuts_one_is_an_error() {
+    let dir = scratch("cycles");
+    let csv = dir.join("three.csv");
+    let o = run(&[
+        "simulate",
+        "--cycles",
+        "3",
+        "--output-step",
+        "0.5",
+        "--csv",
+        s(&csv),
+        "--plot",
+        s(&dir.join("three.png")),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let last = text.lines().last().unwrap();
+    assert!(
+        last.starts_with("75,"),
+        "3 cycles of 25 s end at 75 s: {last}"
+    );
+    let o = run(&["simulate", "--cycles", "3", "--stop-time", "50"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--stop-time 50 s ends before the last of --cycles 3 pulses ends (at 60 s): give --stop-time 75 (the end of cycle 3) or more"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_missing_output_folder_is_created_and_said() {
+    let dir = scratch("folders").join("new").join("deeper");
+    let o = run(&[
+        "simulate",
+        "--stop-time",
+        "1",
+        "--csv",
+        s(&dir.join("x.csv")),
+        "--plot",
+        s(&dir.join("x.png")),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        stdout(&o).contains(&format!("created {}", dir.display())),
+        "{}",
+        stdout(&o)
+    );
+    assert!(dir.join("x.csv").is_file());
 }

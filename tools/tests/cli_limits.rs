@@ -73,7 +73,10 @@ fn discard_stops_at_the_last_point_within_and_fails() {
         err.contains("--limit-action discard: the run stopped at t = "),
         "{err}"
     );
-    assert!(err.contains("beyond yield_stress = 345000000 Pa"), "{err}");
+    assert!(err.contains("beyond yield_stress = 345 MPa"), "{err}");
+    // Sentences, punctuated: "at t = 3.81 s, the wire stress ...", a full stop.
+    assert!(err.contains(" s, the wire stress "), "{err}");
+    assert!(err.trim_end().ends_with("within the limits."), "{err}");
     let rows = std::fs::read_to_string(dir.join("run.csv"))
         .unwrap()
         .lines()

@@ -114,7 +114,28 @@ fn the_command_writes_every_sample_and_the_figures() {
         let bytes = std::fs::read(dir.join(format!("sweep_{png}.png"))).unwrap();
         assert!(bytes.starts_with(b"\x89PNG"), "{png}");
     }
+    // The list of samples that are not ok says what they are: failed, or
+    // finished outside the validity limits (not "failed").
+    let failures = std::fs::read_to_string(dir.join("sweep_failures.txt")).unwrap();
+    assert!(failures.starts_with("# samples that are not ok: failed (the run stopped) or finished outside the validity limits"));
+    for line in failures.lines().skip(1) {
+        let honest = line.contains(": finished outside the validity limits: ")
+            || line.contains(": failed: ");
+        assert!(honest, "{line}");
+        assert!(!line.contains("failed: overheating"), "{line}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_rho_within_its_95_percent_interval_of_zero_has_no_sign() {
+    use sma_actuator_tools::studies::sweep_command::sign_agrees;
+    // 2500 samples: |rho| < 1.96 / sqrt(2499) = 0.0392 is zero within noise.
+    assert_eq!(sign_agrees(Some(-0.004), 2500, -1.0), "≈ 0");
+    assert_eq!(sign_agrees(Some(0.039), 2500, 1.0), "≈ 0");
+    assert_eq!(sign_agrees(Some(0.52), 2500, 1.0), "yes");
+    assert_eq!(sign_agrees(Some(-0.2), 2500, 1.0), "no");
+    assert_eq!(sign_agrees(None, 2500, 1.0), "-");
 }
 
 #[test]

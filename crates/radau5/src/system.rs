@@ -3,6 +3,7 @@
 //! integrators import these from here (not from `solver`, which re-exports
 //! them), so the imports run one way.
 
+use crate::float::Readable;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
@@ -123,10 +124,18 @@ pub enum SolverError {
 impl std::fmt::Display for SolverError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Self::StepTooSmall { t } => write!(f, "step size underflow at t = {t} s"),
-            Self::TooManySteps { t } => write!(f, "too many internal steps, stopped at t = {t} s"),
-            Self::NonFinite { t } => write!(f, "non-finite derivative at t = {t} s"),
-            Self::NoConvergence { t } => write!(f, "Newton iteration failed at t = {t} s"),
+            Self::StepTooSmall { t } => write!(f, "step size underflow at t = {} s", Readable(*t)),
+            Self::TooManySteps { t } => {
+                write!(
+                    f,
+                    "too many internal steps, stopped at t = {} s",
+                    Readable(*t)
+                )
+            }
+            Self::NonFinite { t } => write!(f, "non-finite derivative at t = {} s", Readable(*t)),
+            Self::NoConvergence { t } => {
+                write!(f, "Newton iteration failed at t = {} s", Readable(*t))
+            }
         }
     }
 }

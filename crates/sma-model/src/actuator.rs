@@ -15,6 +15,7 @@ use super::bipennate::NoEquilibrium;
 use super::kinetics::{Branch, Kinetics};
 use super::model::{slot, state, InputTrack, Inputs, Model, Point, PointMemo, State, STRESS_SCALE};
 use super::params::{ParameterError, Parameters};
+use radau5::float::Readable;
 use radau5::{Outcome, Radau5, SolverConfig, SolverError, Stats};
 use serde::{Deserialize, Serialize};
 
@@ -50,14 +51,22 @@ impl std::fmt::Display for ModelError {
             Self::Parameter(e) => e.fmt(f),
             Self::Input { name, value } => write!(f, "input `{name}` must be finite, got {value}"),
             Self::Time { now, requested } => {
-                write!(f, "time {requested} s is not after the current time {now} s")
+                write!(
+                    f,
+                    "time {} s is not after the current time {} s",
+                    Readable(*requested),
+                    Readable(*now)
+                )
             }
             Self::Solver(e) => write!(f, "integration failed: {e}"),
             Self::NoEquilibrium { t } => write!(
                 f,
-                "no mechanical equilibrium at t = {t} s: the stress is beyond what the geometry carries"
+                "no mechanical equilibrium at t = {} s: the stress is beyond what the geometry carries",
+                Readable(*t)
             ),
-            Self::Chattering { t } => write!(f, "transformation branch chattering at t = {t} s"),
+            Self::Chattering { t } => {
+                write!(f, "transformation branch chattering at t = {} s", Readable(*t))
+            }
         }
     }
 }
@@ -128,6 +137,7 @@ impl Actuator {
             voltage: 0.0,
             ambient_temperature: params.ambient_temperature,
             load_force: 0.0,
+            air_velocity: 0.0,
         };
         let track = InputTrack {
             t_ref: 0.0,
@@ -136,6 +146,7 @@ impl Actuator {
                 voltage: 0.0,
                 ambient_temperature: 0.0,
                 load_force: 0.0,
+                air_velocity: 0.0,
             },
         };
         let t0 = params.ambient_temperature;
@@ -226,6 +237,7 @@ impl Actuator {
             voltage: 0.0,
             ambient_temperature: 0.0,
             load_force: 0.0,
+            air_velocity: 0.0,
         };
         self.set_input_track(inputs, zero)
     }
@@ -385,6 +397,9 @@ impl Actuator {
             power: 2.0 * u.voltage * v_dot / r - u.voltage * u.voltage * r_dot / (r * r),
             resistance: r_dot,
             yield_margin: -p.sigma_dot,
+            module_current: (v_dot / r - u.voltage * r_dot / (r * r)) * self.current_share(),
+            module_power: (2.0 * u.voltage * v_dot / r - u.voltage * u.voltage * r_dot / (r * r))
+                / self.params.module_count(),
         }
     }
 
@@ -405,6 +420,8 @@ impl Actuator {
         InputSensitivities {
             current_by_voltage: 1.0 / r,
             power_by_voltage: 2.0 * v / r,
+            module_current_by_voltage: self.current_share() / r,
+            module_power_by_voltage: 2.0 * v / r / self.params.module_count(),
             stress_by_load: d_sigma,
             strain_by_load: c.d_strain_d_stress * d_sigma + c.d_strain_d_load,
             stroke_by_load: d_stroke,
@@ -468,7 +485,15 @@ impl Actuator {
             martensite_start_effective: m_s,
             martensite_finish_effective: m_f,
             yield_margin: self.params.yield_stress - sigma,
+            module_current: p.inputs.voltage / p.resistance * self.current_share(),
+            module_power: p.power / self.params.module_count(),
         }
+    }
+
+    /// A module's share of the supply current, s/m (one of m/s strings).
+    #[inline]
+    fn current_share(&self) -> f64 {
+        f64::from(self.params.modules_in_series) / self.params.module_count()
     }
 
     /// Re-selects the kinetic branch at the current point, after the solver
@@ -522,9 +547,11 @@ fn check_inputs(value: &Inputs, rate: &Inputs) -> Result<(), ModelError> {
         ("voltage", value.voltage),
         ("ambient_temperature", value.ambient_temperature),
         ("load_force", value.load_force),
+        ("air_velocity", value.air_velocity),
         ("voltage derivative", rate.voltage),
         ("ambient_temperature derivative", rate.ambient_temperature),
         ("load_force derivative", rate.load_force),
+        ("air_velocity derivative", rate.air_velocity),
     ];
     for (name, v) in all {
         if !v.is_finite() {

@@ -33,7 +33,8 @@ pub struct Bipennate {
     /// l_1 Σ_{k≥2} sin² α_k Π_{j<k} cos α_j / l_k: the upper levels'
     /// geometric-stiffness terms of eq (9), relative to level 1; 0 for N = 1.
     upper_geometric: f64,
-    /// A Π n_i (m²): the load-carrying cross-section of all wire branches.
+    /// m A Π n_i (m²): the load-carrying cross-section of all wire branches
+    /// of all modules.
     total_area: f64,
     spring_stiffness: f64,
     spring_preload: f64,
@@ -62,8 +63,11 @@ pub struct Closure {
 pub struct NoEquilibrium;
 
 impl Bipennate {
-    /// The arrangement's constants for a parameter set.
+    /// The arrangement's constants for a parameter set. A pack of m modules
+    /// on one arm, each with its own spring, is one arrangement with m times
+    /// the wire cross-section and the spring (each module carries F_L/m).
     pub fn new(p: &Parameters) -> Self {
+        let m = p.module_count();
         let (s, c) = p.pennation_angle.sin_cos();
         let mut upper_cos = 1.0;
         let mut upper_geometric = 0.0;
@@ -80,9 +84,9 @@ impl Bipennate {
             sin2: s * s,
             upper_cos,
             upper_geometric,
-            total_area: p.wire_count() * p.wire_area(),
-            spring_stiffness: p.spring_stiffness,
-            spring_preload: p.spring_stiffness * p.spring_predisplacement,
+            total_area: m * (p.wire_count() * p.wire_area()),
+            spring_stiffness: m * p.spring_stiffness,
+            spring_preload: m * (p.spring_stiffness * p.spring_predisplacement),
         }
     }
 

@@ -29,4 +29,4 @@ pub use actuator::{Actuator, EnergyBalance, InputSensitivities, ModelError, Outp
 pub use kinetics::Branch;
 pub use limits::{Indicators, Limit, LimitSet};
 pub use model::Inputs;
-pub use params::{ParameterError, Parameters, KELVIN_OFFSET};
+pub use params::{ConvectionModel, ParameterError, Parameters, KELVIN_OFFSET};

@@ -24,7 +24,7 @@ pub enum Limit {
     Overheat = 1,
     /// σ below zero: a wire cannot push (bit 4).
     Slack = 2,
-    /// |voltage| above `max_voltage` (bit 8).
+    /// |voltage|/s (per module) above `max_voltage` (bit 8).
     Voltage = 3,
 }
 
@@ -108,7 +108,7 @@ pub struct Indicators {
     pub temperature_margin: f64,
     /// σ (Pa): below zero the wire would push.
     pub stress: f64,
-    /// `max_voltage` − |voltage| (V).
+    /// `max_voltage` − |voltage|/s, per module (V).
     pub voltage_margin: f64,
 }
 
@@ -127,7 +127,7 @@ impl Indicators {
             yield_margin: p.yield_stress - stress,
             temperature_margin: p.max_wire_temperature - temperature,
             stress,
-            voltage_margin: p.max_voltage - voltage.abs(),
+            voltage_margin: p.max_voltage - p.module_voltage(voltage).abs(),
         }
     }
 
@@ -156,7 +156,7 @@ impl Indicators {
 
 /// Whether |voltage| is above `max_voltage` (NaN counts as above).
 pub fn voltage_exceeded(p: &Parameters, voltage: f64) -> bool {
-    !(p.max_voltage - voltage.abs() >= 0.0)
+    !(p.max_voltage - p.module_voltage(voltage).abs() >= 0.0)
 }
 
 /// The limits `y` (at `voltage`) crosses for the limits in `p`.
@@ -167,33 +167,72 @@ pub fn check(p: &Parameters, y: &Outputs, voltage: f64) -> LimitSet {
 }
 
 /// What the crossing of `limit` means, with the value and the limit, e.g.
-/// "the wire stress 352.1 MPa is beyond yield_stress = 345.0 MPa: ...".
+/// "the wire stress 352.1 MPa is beyond yield_stress = 345 MPa: ...". The
+/// value gets the decimals that show how it differs from the limit
+/// (473.2 K, not "473.1 K is above 473.15 K").
 pub fn describe(limit: Limit, p: &Parameters, y: &Outputs, voltage: f64) -> String {
     match limit {
-        Limit::Yield => format!(
-            "the wire stress {:.1} MPa is beyond yield_stress = {} Pa ({:.1} MPa): the wire \
-             would deform plastically, which the model does not describe",
-            y.stress / 1e6,
-            p.yield_stress,
-            p.yield_stress / 1e6
-        ),
-        Limit::Overheat => format!(
-            "the wire temperature {:.1} K ({:.1} degC) is above max_wire_temperature = {} K \
-             ({:.1} degC)",
-            y.wire_temperature,
-            y.wire_temperature - KELVIN_OFFSET,
-            p.max_wire_temperature,
-            p.max_wire_temperature - KELVIN_OFFSET
-        ),
+        Limit::Yield => {
+            let (value, bound) = (y.stress / 1e6, p.yield_stress / 1e6);
+            let d = decimals(value, bound);
+            format!(
+                "the wire stress {value:.d$} MPa is beyond yield_stress = {bound} MPa: the wire \
+                 would deform plastically, which the model does not describe"
+            )
+        }
+        Limit::Overheat => {
+            let (value, bound) = (y.wire_temperature, p.max_wire_temperature);
+            let d = decimals(value, bound);
+            format!(
+                "the wire temperature {value:.d$} K ({:.d$} degC) is above max_wire_temperature \
+                 = {bound} K ({} degC)",
+                value - KELVIN_OFFSET,
+                round_to(bound - KELVIN_OFFSET, 9)
+            )
+        }
         Limit::Slack => format!(
             "the wire stress {:.1} MPa is below zero: a wire cannot push (the load pushes \
              the arm harder than the spring preload); the model has no slack wire",
             y.stress / 1e6
         ),
         Limit::Voltage => format!(
-            "|voltage| = {} V is above max_voltage = {} V, the limit of the model's validity",
-            voltage.abs(),
+            "{} is above max_voltage = {} V, the limit of the model's validity",
+            voltage_phrase(p, voltage),
             p.max_voltage
         ),
     }
+}
+
+/// "|voltage| = V V" and, for modules in series, the voltage per module.
+pub fn voltage_phrase(p: &Parameters, voltage: f64) -> String {
+    if p.modules_in_series == 1 {
+        format!("|voltage| = {} V", voltage.abs())
+    } else {
+        format!(
+            "|voltage| = {} V across {} modules in series, {} V per module,",
+            voltage.abs(),
+            p.modules_in_series,
+            p.module_voltage(voltage).abs()
+        )
+    }
+}
+
+/// The decimals (1 to 9, at least as many as the limit has) at which
+/// `value` prints differently from `limit` and on the same side of it
+/// (rounding must not make a value above a limit read as equal to it or
+/// below it).
+pub fn decimals(value: f64, limit: f64) -> usize {
+    let own = limit.to_string().split('.').nth(1).map_or(0, str::len);
+    (own.clamp(1, 9)..=9)
+        .find(|&d| {
+            let shown: f64 = format!("{value:.d$}").parse().unwrap_or(value);
+            (shown - limit).signum() == (value - limit).signum() && shown != limit
+        })
+        .unwrap_or(9)
+}
+
+/// `x` rounded to `d` decimals, trailing zeros dropped ("200" for
+/// 473.15 − 273.15 = 199.99999999999997).
+fn round_to(x: f64, d: usize) -> f64 {
+    format!("{x:.d$}").parse().unwrap_or(x)
 }

@@ -62,6 +62,9 @@ pub struct Inputs {
     pub ambient_temperature: f64,
     /// External force opposing the stroke (N); 0 is the paper's model.
     pub load_force: f64,
+    /// Speed of the air across the wire (m/s, sign ignored); read by the
+    /// cross-flow convection model only.
+    pub air_velocity: f64,
 }
 
 /// Inputs as first-order polynomials in time from `t_ref` (FMI input derivatives).
@@ -81,6 +84,7 @@ impl InputTrack {
             ambient_temperature: self.value.ambient_temperature
                 + self.rate.ambient_temperature * dt,
             load_force: self.value.load_force + self.rate.load_force * dt,
+            air_velocity: self.value.air_velocity + self.rate.air_velocity * dt,
         }
     }
 }
@@ -238,7 +242,7 @@ impl Model {
         let a12 = -latent * fr.eta_sigma;
         let a21 = modulus * k * fr.eta_t - self.law.theta;
         let a22 = 1.0 + modulus * cl.d_strain_d_stress + modulus * k * fr.eta_sigma;
-        let b1 = power - self.wire.convective_loss(temp, u.ambient_temperature);
+        let b1 = power - self.wire.convective_loss(temp, u);
         let b2 = -modulus * cl.d_strain_d_load * self.inputs.rate.load_force;
         let det = a11 * a22 - a12 * a21;
         ((b1 * a22 - a12 * b2) / det, (a11 * b2 - a21 * b1) / det)
@@ -316,8 +320,7 @@ impl Model {
             p.t_dot,
             p.sigma_dot / STRESS_SCALE,
             p.power,
-            self.wire
-                .convective_loss(y[slot::TEMPERATURE], p.inputs.ambient_temperature),
+            self.wire.convective_loss(y[slot::TEMPERATURE], &p.inputs),
         )
     }
 }

@@ -70,6 +70,24 @@ pub struct Parameters {
     /// The form of the constitutive law: 1 integrated, 2 paper_rate (eq 2 as
     /// printed); see [`ConstitutiveLaw`].
     pub constitutive_law: u32,
+    /// How the wire loses heat to the air: 1 the fixed h_T above, 2 cross
+    /// flow at the input `air_velocity`; see [`ConvectionModel`].
+    pub convection_model: u32,
+    /// Cross flow only: the stream's angle to the wires' normal plane (rad);
+    /// 0 = straight across (the correlation as published).
+    pub flow_yaw_angle: f64,
+    /// Cross flow only: the fraction of `air_velocity` that reaches the
+    /// wires (1 = unshielded, as published; less inside a pack).
+    pub shielding_factor: f64,
+    /// Cross flow only: the wire's emissivity for radiation to surroundings
+    /// at T∞ (0 = no radiation, as published).
+    pub emissivity: f64,
+    /// m: identical modules (each the whole muscle, every hierarchy level
+    /// and its own bias spring) pulling one arm side by side.
+    pub modules: u32,
+    /// s: modules in series in each string; m/s strings in parallel across
+    /// the supply, so each module sees `voltage`/s.
+    pub modules_in_series: u32,
     /// N: number of hierarchy levels (1 = the paper's bipennate actuator).
     pub hierarchy_levels: u32,
     /// Levels 2..=N (index 0 is level 2): each holds level-(k−1) actuators
@@ -118,6 +136,46 @@ impl ConstitutiveLaw {
         match self {
             Self::Integrated => "integrated",
             Self::PaperRate => "paper_rate",
+        }
+    }
+}
+
+/// How the wire loses heat to the air (the FMU's Integer parameter
+/// `convection_model`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ConvectionModel {
+    /// 1: the paper's fixed coefficient h_T (`convection_coefficient`);
+    /// `air_velocity` is not used (the default).
+    FixedCoefficient,
+    /// 2: h from the wire diameter, the film temperature and `air_velocity`:
+    /// Churchill–Bernstein forced and Churchill–Chu natural convection
+    /// combined ([`crate::convection`]); `convection_coefficient` is not used.
+    CrossFlow,
+}
+
+impl ConvectionModel {
+    /// The model of an FMI code (1 fixed_coefficient, 2 cross_flow), if it is one.
+    pub fn from_code(code: u32) -> Option<Self> {
+        match code {
+            1 => Some(Self::FixedCoefficient),
+            2 => Some(Self::CrossFlow),
+            _ => None,
+        }
+    }
+
+    /// The model's FMI code (the value of `convection_model`).
+    pub fn code(self) -> u32 {
+        match self {
+            Self::FixedCoefficient => 1,
+            Self::CrossFlow => 2,
+        }
+    }
+
+    /// The model's name as users write it (`fixed_coefficient`, `cross_flow`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::FixedCoefficient => "fixed_coefficient",
+            Self::CrossFlow => "cross_flow",
         }
     }
 }
@@ -173,9 +231,18 @@ pub struct ParameterError {
     pub rule: String,
 }
 
+/// The one entry of the set that the FMU has as an input, not a parameter:
+/// T∞ (its value at initialization is the initial wire temperature).
+pub const INPUT_NAMES: [&str; 1] = ["ambient_temperature"];
+
 impl std::fmt::Display for ParameterError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "parameter `{}`: {}", self.name, self.rule)
+        let kind = if INPUT_NAMES.contains(&self.name) {
+            "input"
+        } else {
+            "parameter"
+        };
+        write!(f, "{kind} `{}`: {}", self.name, self.rule)
     }
 }
 
@@ -248,17 +315,37 @@ impl Parameters {
         )
     }
 
-    /// The whole series wire: Π n_i branches of l0 each (m).
+    /// m as a number.
+    pub fn module_count(&self) -> f64 {
+        f64::from(self.modules)
+    }
+
+    /// The voltage across each module for a supply `voltage` across the
+    /// pack: `voltage`/s (the modules are identical, so the series split is
+    /// even).
+    #[inline]
+    pub fn module_voltage(&self, voltage: f64) -> f64 {
+        voltage / f64::from(self.modules_in_series)
+    }
+
+    /// s²/m: the pack's resistance across the supply in units of one
+    /// module's (s in series, m/s strings in parallel).
+    pub fn pack_resistance_factor(&self) -> f64 {
+        let s = f64::from(self.modules_in_series);
+        s * s / self.module_count()
+    }
+
+    /// The whole series wire of one module: Π n_i branches of l0 each (m).
     pub fn total_wire_length(&self) -> f64 {
         self.wire_count() * self.wire_length
     }
 
-    /// Mass of the whole wire (kg).
+    /// Mass of the whole wire of one module (kg).
     pub fn wire_mass(&self) -> f64 {
         self.density * self.wire_area() * self.total_wire_length()
     }
 
-    /// Curved (convective) surface of the whole wire, π d L (m²).
+    /// Curved (convective) surface of the whole wire of one module, π d L (m²).
     pub fn wire_surface(&self) -> f64 {
         PI * self.wire_diameter * self.total_wire_length()
     }
@@ -273,6 +360,30 @@ impl Parameters {
     /// The form of the constitutive law of a validated set.
     pub fn law(&self) -> ConstitutiveLaw {
         ConstitutiveLaw::from_code(self.constitutive_law).unwrap_or(ConstitutiveLaw::Integrated)
+    }
+
+    /// The convection model of a validated set.
+    pub fn convection(&self) -> ConvectionModel {
+        ConvectionModel::from_code(self.convection_model)
+            .unwrap_or(ConvectionModel::FixedCoefficient)
+    }
+
+    /// m ≥ 1 modules in strings of s: 1 ≤ s ≤ m, s divides m.
+    fn check_pack(&self) -> Result<(), ParameterError> {
+        let (m, s) = (self.modules, self.modules_in_series);
+        if m < 1 {
+            return Err(err("modules", "must be at least 1".into()));
+        }
+        if s < 1 || m % s != 0 {
+            return Err(err(
+                "modules_in_series",
+                format!(
+                    "must divide modules = {m} (strings of modules_in_series modules, \
+                     modules / modules_in_series strings in parallel), got {s}"
+                ),
+            ));
+        }
+        Ok(())
     }
 
     fn check(&self) -> Result<(), ParameterError> {
@@ -290,6 +401,16 @@ impl Parameters {
                 ),
             ));
         }
+        if ConvectionModel::from_code(self.convection_model).is_none() {
+            return Err(err(
+                "convection_model",
+                format!(
+                    "must be 1 (fixed_coefficient) or 2 (cross_flow), got {}",
+                    self.convection_model
+                ),
+            ));
+        }
+        self.check_pack()?;
         positive("wire_diameter", self.wire_diameter)?;
         positive("wire_length", self.wire_length)?;
         if self.branches < 1 {

@@ -195,6 +195,7 @@ pub fn run(
             voltage,
             ambient_temperature: ambient,
             load_force: load,
+            air_velocity: 0.0,
         })?;
         on_sample(&Sample {
             time: t,

@@ -239,7 +239,9 @@ impl Instance {
 
     /// fmi2SetupExperiment.
     pub fn setup_experiment(&mut self, tol: Option<f64>, start: f64, stop: Option<f64>) -> Outcome {
-        self.sim.setup(tol, start, stop)
+        let warning = self.sim.setup(tol, start, stop)?;
+        self.warn(warning);
+        Ok(())
     }
 
     /// fmi2EnterInitializationMode.

@@ -371,7 +371,7 @@ impl Simulation {
             .map(|l| limits::describe(l, p, &y, voltage))
             .collect();
         Ok(Some(format!(
-            "at t = {} s {}; limit_action = discard: terminateSimulation = true, the state stays \
+            "at t = {} s, {}; limit_action = discard: terminateSimulation = true, the state stays \
              at the crossing (limit_exceeded = {}); call fmi2Terminate",
             self.time,
             why.join("; "),
@@ -474,6 +474,7 @@ mod tests {
             voltage: 0.0,
             ambient_temperature: 0.0,
             load_force: 1e12,
+            air_velocity: 0.0,
         };
         a.set_input_track(a.inputs(), rate).unwrap();
     }

@@ -393,6 +393,33 @@ pub(super) fn check(
     Ok(())
 }
 
+/// The glibc release a symbol version name stands for: `None` if it is no
+/// `GLIBC_` version (libgcc_s's `GCC_3.0`), `Some(None)` if it is one with
+/// no release (`GLIBC_PRIVATE`). One reading for the check and for
+/// [`glibc_needed`], so the page of the `.fmu` says what the check checked.
+fn glibc_version(name: &str) -> Option<Option<Version>> {
+    let v = name.strip_prefix("GLIBC_")?;
+    Some(match v.parse::<Version>() {
+        Ok(version) => Some(version),
+        // Packed relative relocations (-z pack-relative-relocs) need the
+        // loader of glibc 2.36.
+        Err(_) if v == "ABI_DT_RELR" => Some("2.36".parse().expect("a version")),
+        Err(_) => None,
+    })
+}
+
+/// The newest glibc release the `.gnu.version_r` of a 64-bit ELF file
+/// requires (`None`: no `GLIBC_x.y` at all), read as the `glibc` check
+/// reads it: what a user's system must have, for the documentation.
+pub(super) fn glibc_needed(bytes: &[u8]) -> Result<Option<Version>, Unreadable> {
+    let file = parse(bytes)?;
+    let needs = version_needs(file.elf_section_table(), file.endian(), bytes).map_err(damaged)?;
+    Ok(needs
+        .iter()
+        .filter_map(|(_, name)| glibc_version(name).flatten())
+        .max())
+}
+
 /// The newest `GLIBC_x.y` required against the ceiling; the other
 /// versions (libgcc_s's GCC_3.0, ...) go in the notes.
 fn glibc_check(
@@ -415,16 +442,9 @@ fn glibc_check(
     let mut odd: Vec<String> = Vec::new();
     let mut others: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
     for (file, name) in needs {
-        match name.strip_prefix("GLIBC_") {
-            Some(v) => match v.parse::<Version>() {
-                Ok(version) => versions.push((version, name.clone())),
-                // Packed relative relocations (-z pack-relative-relocs) need
-                // the loader of glibc 2.36.
-                Err(_) if v == "ABI_DT_RELR" => {
-                    versions.push(("2.36".parse().expect("a version"), name.clone()))
-                }
-                Err(_) => odd.push(name.clone()),
-            },
+        match glibc_version(name) {
+            Some(Some(version)) => versions.push((version, name.clone())),
+            Some(None) => odd.push(name.clone()),
             None => others.entry(file).or_default().push(name),
         }
     }
@@ -546,6 +566,15 @@ mod tests {
         assert!(!private.passed);
         assert!(private.detail.starts_with("requires GLIBC_PRIVATE"));
         assert!(run(&[], None).passed);
+    }
+
+    #[test]
+    fn glibc_versions_by_name() {
+        let v = |s: &str| Some(Some(s.parse::<Version>().unwrap()));
+        assert_eq!(glibc_version("GLIBC_2.2.5"), v("2.2.5"));
+        assert_eq!(glibc_version("GLIBC_ABI_DT_RELR"), v("2.36"));
+        assert_eq!(glibc_version("GLIBC_PRIVATE"), Some(None));
+        assert_eq!(glibc_version("GCC_3.0"), None);
     }
 
     #[test]

@@ -81,6 +81,25 @@ pub(super) fn architectures(bytes: &[u8]) -> Result<Vec<Architecture>, Unreadabl
     Ok(slices(bytes)?.slices.iter().map(|s| s.0).collect())
 }
 
+/// The minimum macOS each slice declares (`LC_BUILD_VERSION` or
+/// `LC_VERSION_MIN_MACOSX`, as the `min-os` check reads it; `None`: it
+/// declares none), by architecture: what a user's Mac must run, for the
+/// documentation.
+pub(super) fn min_macos(bytes: &[u8]) -> Result<Vec<(Architecture, Option<Version>)>, Unreadable> {
+    let mut out = Vec::new();
+    for (arch, data) in slices(bytes)?.slices {
+        let min = match FileKind::parse(data) {
+            Ok(FileKind::MachO64) => {
+                let file = MachOFile64::<Endianness>::parse(data).map_err(damaged)?;
+                commands(&file, data)?.min_os
+            }
+            _ => None,
+        };
+        out.push((arch, min));
+    }
+    Ok(out)
+}
+
 /// `a universal Mach-O x86_64 + arm64 file`.
 pub(super) fn what_is(bytes: &[u8]) -> Result<String, Unreadable> {
     if FileKind::parse(bytes) == Ok(FileKind::MachO32) {

@@ -87,12 +87,13 @@ impl std::fmt::Display for Status {
             Status::Ok => f.write_str("ok"),
             Status::Overheated => write!(
                 f,
-                "failed: overheating (wire above {} °C)",
+                "finished outside the validity limits: overheating (wire above {} °C)",
                 OVERHEAT_LIMIT - KELVIN_OFFSET
             ),
-            Status::BeyondYield => {
-                f.write_str("beyond yield (the wire stress passed yield_stress)")
-            }
+            Status::BeyondYield => f.write_str(
+                "finished outside the validity limits: beyond yield (the wire stress passed \
+                 yield_stress)",
+            ),
             Status::Failed { detail, .. } => write!(f, "failed: {detail}"),
         }
     }

@@ -5,11 +5,14 @@ use std::fs::{self, File};
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
-/// Creates the folder `path` will be written in.
+/// Creates the folder `path` will be written in, if it is missing, and
+/// says so on stdout (every command's output folders: created and said).
 pub fn create_parent(path: &Path) -> Result<(), String> {
     match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => {
-            fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))
+        Some(dir) if !dir.as_os_str().is_empty() && !dir.is_dir() => {
+            fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            println!("created {}", dir.display());
+            Ok(())
         }
         _ => Ok(()),
     }

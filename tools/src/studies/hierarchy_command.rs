@@ -145,7 +145,7 @@ impl HierarchyArgs {
         options::positive("--output-step", self.output_step)?;
         let stop = Protocol::default().stop_time;
         options::at_most("--output-step", self.output_step, "the run's end", stop)?;
-        options::positive("--relative-tolerance", self.relative_tolerance)
+        options::tolerance("--relative-tolerance", self.relative_tolerance)
     }
 
     fn protocol(&self) -> Protocol {

@@ -20,7 +20,7 @@ pub mod sampling;
 pub mod sweep;
 pub mod sweep_command;
 
-mod files;
+pub mod files;
 
 pub use evaluate::{evaluate, Evaluation, Peaks, Status, OVERHEAT_LIMIT};
 pub use hierarchy::{HierarchyRow, HierarchyStudy};

@@ -88,7 +88,7 @@ impl SweepArgs {
     pub fn config(&self) -> Result<SweepConfig, String> {
         // Spearman's rho needs two samples at least.
         options::at_least("--samples", self.samples, 2)?;
-        options::positive("--relative-tolerance", self.relative_tolerance)?;
+        options::tolerance("--relative-tolerance", self.relative_tolerance)?;
         options::positive_at_most("--output-step", self.output_step, 1.0, "s")?;
         Ok(SweepConfig {
             samples: self.samples,
@@ -111,7 +111,11 @@ pub fn run_sweep_command(args: &SweepArgs) -> Result<(), String> {
     print_header(&config, &samples, wall);
     let all = correlations_over(&samples, Sample::finished);
     let valid = correlations_over(&samples, Sample::valid);
-    print_correlations(&all, &valid);
+    let count = |keep: fn(&SweepSample) -> bool| samples.iter().filter(|s| keep(s)).count();
+    print_correlations(
+        (&all, count(Sample::finished)),
+        (&valid, count(Sample::valid)),
+    );
     write_outputs(&args.out_dir, &config, &samples, &all)
 }
 
@@ -188,8 +192,13 @@ fn print_header(config: &SweepConfig, samples: &[SweepSample], wall: f64) {
 }
 
 /// Spearman's ρ over all finished samples (the paper's way: every sample
-/// with a peak force) and over the valid ones (within every limit).
-fn print_correlations(all: &[Option<f64>; FACTOR_COUNT], valid: &[Option<f64>; FACTOR_COUNT]) {
+/// with a peak force) and over the valid ones (within every limit), each
+/// with its number of samples; a ρ within its 95 % interval of zero has
+/// no sign to agree with ("≈ 0").
+fn print_correlations(
+    (all, n_all): (&[Option<f64>; FACTOR_COUNT], usize),
+    (valid, n_valid): (&[Option<f64>; FACTOR_COUNT], usize),
+) {
     println!();
     println!(
         "{:<8} {:>10} {:>10}  {:<22} sign agrees (all, valid)",
@@ -197,18 +206,29 @@ fn print_correlations(all: &[Option<f64>; FACTOR_COUNT], valid: &[Option<f64>; F
     );
     let show = |r: &Option<f64>| r.map_or("undefined".into(), |r| format!("{r:+.3}"));
     for (((f, a), v), paper) in FACTORS.iter().zip(all).zip(valid).zip(PAPER_FINDINGS) {
-        let agrees = |r: &Option<f64>| r.map_or("-", |r| yes_no(r.signum() == f.paper_sign));
         println!(
             "{:<8} {:>10} {:>10}  {:<22} {}, {}",
             f.symbol,
             show(a),
             show(v),
             paper,
-            agrees(a),
-            agrees(v)
+            sign_agrees(*a, n_all, f.paper_sign),
+            sign_agrees(*v, n_valid, f.paper_sign)
         );
     }
+    println!("(≈ 0: |rho| below 1.96/sqrt(n - 1), zero within its 95 % interval)");
     println!();
+}
+
+/// "yes"/"no" for the sign of `rho` over `n` samples against the paper's,
+/// "≈ 0" when |ρ| < 1.96/√(n − 1) (Spearman's ρ of independent samples has
+/// a standard error of about 1/√(n − 1)), "-" when undefined.
+pub fn sign_agrees(rho: Option<f64>, n: usize, paper_sign: f64) -> &'static str {
+    match rho {
+        None => "-",
+        Some(r) if n < 3 || r.abs() < 1.96 / ((n - 1) as f64).sqrt() => "≈ 0",
+        Some(r) => yes_no(r.signum() == paper_sign),
+    }
 }
 
 fn yes_no(b: bool) -> &'static str {
@@ -301,11 +321,16 @@ fn csv_row((i, s): (usize, &SweepSample)) -> Vec<String> {
 /// carries only the numeric `status_code` (0 ok, 1 overheating, 2 failed,
 /// 3 beyond yield).
 fn write_failures(path: &Path, samples: &[SweepSample]) -> Result<(), String> {
-    let text: String = samples
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| !s.evaluation.status.is_ok())
-        .map(|(i, s)| format!("{i}: {}\n", s.evaluation.status))
+    let header = "# samples that are not ok: failed (the run stopped) or finished outside the \
+                  validity limits (overheating, beyond yield); sample index: status\n";
+    let text: String = std::iter::once(header.to_string())
+        .chain(
+            samples
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| !s.evaluation.status.is_ok())
+                .map(|(i, s)| format!("{i}: {}\n", s.evaluation.status)),
+        )
         .collect();
     std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     println!("wrote {}", path.display());

@@ -114,10 +114,7 @@ impl Actuator {
             .point(t, &self.state)
             .map_err(|NoEquilibrium| ModelError::NoEquilibrium { t })?;
         let temp = self.state[slot::TEMPERATURE];
-        let loss = self
-            .model
-            .wire
-            .convective_loss(temp, p.inputs.ambient_temperature);
+        let loss = self.model.wire.convective_loss(temp, &p.inputs);
         Ok([p.t_dot, p.sigma_dot, p.power, loss])
     }
 

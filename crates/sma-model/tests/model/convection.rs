@@ -11,6 +11,10 @@
 use sma_model::convection::{self, AirProperties};
 use sma_model::Parameters;
 
+#[path = "../reference/convection.rs"]
+mod reference;
+use reference::{hilpert, morgan, HILPERT, INCROPERA_A4};
+
 /// The tolerance the correlations claim against measurements: Incropera et
 /// al., Fundamentals of Heat and Mass Transfer (6th ed.), §7.4 (cross-flow)
 /// and §9.6 (free convection), warn that their results may be off by as
@@ -27,25 +31,6 @@ fn deviation(prediction: f64, reference: f64) -> f64 {
 }
 
 // --- air properties ------------------------------------------------------
-
-/// Incropera, DeWitt, Bergman & Lavine, Fundamentals of Heat and Mass
-/// Transfer, 6th ed. (2007), Table A.4, air: T (K), c_p (kJ/(kg·K)),
-/// μ·1e7 (N·s/m²), ν·1e6 (m²/s), k·1e3 (W/(m·K)), Pr. The 300 K and 400 K
-/// rows are the values quoted in the task; every row agrees with the
-/// quadratic fits M. M. Yovanovich made to this table for 250–450 K
-/// (mhtl.uwaterloo.ca, "Air Properties Correlations", AIRCORR1: ν(300) =
-/// 15.92e-6, ν(400) = 26.40e-6, k(300) = 26.25e-3, Pr(300) = 0.709).
-/// The table's densities (ρ T = 348.4 kg·K/m³ in every row) are those of
-/// 100 kPa, not of 1 atm: its ν = μ/ρ is 1.3 % above that of air at
-/// 101.325 kPa.
-const INCROPERA_A4: [[f64; 6]; 6] = [
-    [250.0, 1.006, 159.6, 11.44, 22.3, 0.720],
-    [300.0, 1.007, 184.6, 15.89, 26.3, 0.707],
-    [350.0, 1.009, 208.2, 20.92, 30.0, 0.700],
-    [400.0, 1.014, 230.1, 26.41, 33.8, 0.690],
-    [450.0, 1.021, 250.7, 32.39, 37.3, 0.686],
-    [500.0, 1.030, 270.1, 38.79, 40.7, 0.684],
-];
 
 #[test]
 fn air_properties_follow_incropera_table_a4_from_250_to_500_k() {
@@ -106,29 +91,6 @@ fn air_properties_are_smooth_and_positive_beyond_the_fitted_range() {
 }
 
 // --- forced convection: Churchill & Bernstein vs measurements --------------
-
-/// Hilpert, R. (1933), "Wärmeabgabe von geheizten Drähten und Rohren im
-/// Luftstrom", Forsch. Ing.-Wes. 4:215–224: heated wires and tubes in an air
-/// stream, reduced to Nu = C Re^m Pr^(1/3) by band of Re (Incropera Table
-/// 7.2; Knudsen & Katz, Fluid Dynamics and Heat Transfer, 1958, pp.
-/// 504–506). The constants as in the public implementation EFCcyl.m that
-/// cites both. (Re_low, Re_high, C, m).
-const HILPERT: [(f64, f64, f64, f64); 5] = [
-    (0.4, 4.0, 0.989, 0.330),
-    (4.0, 40.0, 0.911, 0.385),
-    (40.0, 4e3, 0.683, 0.466),
-    (4e3, 4e4, 0.193, 0.618),
-    (4e4, 4e5, 0.027, 0.805),
-];
-
-/// Hilpert's measured Nu_D at `re` (inside 0.4–4e5).
-fn hilpert(re: f64, pr: f64) -> f64 {
-    let &(_, _, c, m) = HILPERT
-        .iter()
-        .find(|b| re >= b.0 && re <= b.1)
-        .expect("Re inside Hilpert's range");
-    c * re.powf(m) * pr.cbrt()
-}
 
 #[test]
 fn cross_flow_is_within_20_percent_of_hilperts_measurements() {
@@ -211,29 +173,6 @@ fn cross_flow_below_peclet_0_2_tapers_to_zero_with_a_smooth_join() {
 }
 
 // --- natural convection: Churchill & Chu vs Morgan --------------------------
-
-/// Morgan, V. T. (1975), "The overall convective heat transfer from smooth
-/// circular cylinders", Adv. Heat Transfer 11:199–264: the recommended
-/// Nu_D = C Ra^n of a horizontal cylinder from his review of the measured
-/// data, as tabulated in the `ht` library (CalebBell/ht,
-/// conv_free_immersed.py, Nu_horizontal_cylinder_Morgan).
-/// (Ra_low, Ra_high, C, n).
-const MORGAN: [(f64, f64, f64, f64); 5] = [
-    (1e-10, 1e-2, 0.675, 0.058),
-    (1e-2, 1e2, 1.02, 0.148),
-    (1e2, 1e4, 0.850, 0.188),
-    (1e4, 1e7, 0.480, 0.250),
-    (1e7, 1e12, 0.125, 0.333),
-];
-
-/// Morgan's recommended Nu_D at `ra` (inside 1e-10–1e12).
-fn morgan(ra: f64) -> f64 {
-    let &(_, _, c, n) = MORGAN
-        .iter()
-        .find(|b| ra >= b.0 && ra < b.1)
-        .expect("Ra inside Morgan's range");
-    c * ra.powf(n)
-}
 
 #[test]
 fn natural_convection_is_within_20_percent_of_morgans_values() {

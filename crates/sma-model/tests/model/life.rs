@@ -131,6 +131,7 @@ fn building_days(law: ConstitutiveLaw, days: u32, config: SolverConfig) -> (Vec<
             voltage,
             ambient_temperature: p.ambient_temperature,
             load_force: 0.0,
+            air_velocity: 0.0,
         })
         .unwrap();
         a.advance_to(f64::from(step + 1) * 60.0).unwrap();
@@ -209,6 +210,7 @@ fn a_load_taken_up_elastically_keeps_the_invariant() {
             voltage,
             ambient_temperature: p.ambient_temperature,
             load_force: load,
+            air_velocity: 0.0,
         })
         .unwrap();
         worst = worst.max(invariant(&p, &a.outputs()).abs());

@@ -53,6 +53,7 @@ fn latent_heat_is_taken_in_heating_and_given_back_in_cooling() {
         voltage: 7.0,
         ambient_temperature: p.ambient_temperature,
         load_force: 0.0,
+        air_velocity: 0.0,
     };
     a.set_inputs(on).unwrap();
     a.advance_to(10.0).unwrap();
@@ -100,6 +101,7 @@ fn every_requested_time_is_landed_on_exactly() {
         voltage: 7.0,
         ambient_temperature: p.ambient_temperature,
         load_force: 0.0,
+        air_velocity: 0.0,
     })
     .unwrap();
     let mut t = 0.0;
@@ -118,6 +120,7 @@ fn the_start_of_the_reverse_transformation_is_located_to_1e_9_s() {
         voltage: 7.0,
         ambient_temperature: p.ambient_temperature,
         load_force: 0.0,
+        air_velocity: 0.0,
     })
     .unwrap();
     // One long call: the event must be found inside it, not at its end.
@@ -147,6 +150,7 @@ fn a_rerun_is_bit_identical_and_a_clone_continues_identically() {
             voltage: 7.0,
             ambient_temperature: 300.0,
             load_force: 5.0,
+            air_velocity: 0.0,
         })
         .unwrap();
         a.advance_to(60.0).unwrap();
@@ -166,6 +170,7 @@ fn zero_load_is_the_papers_model_and_a_load_reduces_force_and_stroke() {
                 voltage: 7.0,
                 ambient_temperature: ambient,
                 load_force: load,
+                air_velocity: 0.0,
             })
             .unwrap();
             a.advance_to(f64::from(k + 1) * 0.01).unwrap();
@@ -190,6 +195,7 @@ fn a_load_step_is_taken_up_elastically_and_continuously_in_time() {
         voltage: 0.0,
         ambient_temperature: p.ambient_temperature,
         load_force: 10.0,
+        air_velocity: 0.0,
     })
     .unwrap();
     let after = a.outputs();
@@ -283,6 +289,7 @@ fn a_sliver_interval_then_a_long_one_integrates_normally() {
         voltage: 7.0,
         ambient_temperature: p.ambient_temperature,
         load_force: 0.0,
+        air_velocity: 0.0,
     };
     let mut a = Actuator::new(p, crate::common::config(1e-8)).unwrap();
     let mut b = Actuator::new(p, crate::common::config(1e-8)).unwrap();
@@ -307,6 +314,7 @@ fn one_long_step_does_not_jump_over_the_transformation_band() {
         voltage: 10.0,
         ambient_temperature: p.ambient_temperature,
         load_force: 0.0,
+        air_velocity: 0.0,
     };
     let mut one = Actuator::new(p, crate::common::config(1e-8)).unwrap();
     one.set_inputs(hot).unwrap();
@@ -333,6 +341,7 @@ fn a_load_step_that_takes_the_wire_stress_through_zero_still_balances() {
             voltage: 0.0,
             ambient_temperature: p.ambient_temperature,
             load_force: load,
+            air_velocity: 0.0,
         })
         .unwrap_or_else(|e| panic!("{load} N: {e}"));
         assert!(a.outputs().stroke > 0.0);
@@ -373,6 +382,7 @@ fn a_day_of_long_steps_heats_and_cools_like_short_ones() {
                 voltage,
                 ambient_temperature: p.ambient_temperature + f64::from(k),
                 load_force: 0.0,
+                air_velocity: 0.0,
             })
             .unwrap();
             for _ in 0..(900.0 / dt) as u32 {

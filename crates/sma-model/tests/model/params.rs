@@ -182,6 +182,10 @@ fn table1_is_table_1_of_the_paper() {
         ("yield_stress", 345e6),
         ("max_wire_temperature", 473.15),
         ("max_voltage", 15.0),
+        // The cross-flow corrections, off: the correlation as published.
+        ("flow_yaw_angle", 0.0),
+        ("shielding_factor", 1.0),
+        ("emissivity", 0.0),
     ];
     let mut reals = p.reals().to_vec();
     reals.sort_by_key(|(name, _)| *name);
@@ -189,6 +193,10 @@ fn table1_is_table_1_of_the_paper() {
     expected.sort_by_key(|(name, _)| *name);
     assert_eq!(reals, expected);
     assert_eq!((p.branches, p.hierarchy_levels), (12, 1));
+    // The paper's fixed h_T and its integrated law.
+    assert_eq!((p.convection_model, p.constitutive_law), (1, 1));
+    // One muscle, not a pack.
+    assert_eq!((p.modules, p.modules_in_series), (1, 1));
     // Each upper level: a bipennate pair at 40° as long as the level below
     // projects on its line of action.
     assert_eq!(p.levels, default_levels(p.wire_length, p.pennation_angle));
@@ -205,8 +213,9 @@ fn every_parameter_is_declared_once_with_a_range_and_its_default() {
     names.dedup();
     assert_eq!(names.len(), PARAMETERS.len(), "a name declared twice");
     // 22 reals and 3 validity limits, branches, constitutive_law,
-    // hierarchy_levels, 3 per upper level.
-    assert_eq!(PARAMETERS.len(), 25 + 3 + 3 * (MAX_LEVELS - 1));
+    // hierarchy_levels, convection_model and its 3 corrections, modules and
+    // modules_in_series, 3 per upper level.
+    assert_eq!(PARAMETERS.len(), 25 + 3 + 4 + 2 + 3 * (MAX_LEVELS - 1));
     for s in PARAMETERS {
         let (lo, hi) = s.range;
         assert!(lo.is_finite() && hi.is_finite() && lo <= hi, "{}", s.name);

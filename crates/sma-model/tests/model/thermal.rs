@@ -22,6 +22,7 @@ fn heating_and_cooling_follow_the_closed_form_to_1e_9() {
         voltage: volts,
         ambient_temperature: t_inf,
         load_force: 0.0,
+        air_velocity: 0.0,
     })
     .unwrap();
     let area = p.wire_area();
@@ -47,6 +48,7 @@ fn heating_and_cooling_follow_the_closed_form_to_1e_9() {
         voltage: 0.0,
         ambient_temperature: t_inf,
         load_force: 0.0,
+        air_velocity: 0.0,
     })
     .unwrap();
     for k in 1..=20 {
@@ -70,6 +72,7 @@ fn table1_wire_has_3_9_ohm_and_draws_1_79_a_at_7_v() {
         voltage: 7.0,
         ambient_temperature: p.ambient_temperature,
         load_force: 0.0,
+        air_velocity: 0.0,
     })
     .unwrap();
     let o = a.outputs();
@@ -87,6 +90,7 @@ fn measured_resistance_preset_draws_the_measured_1_6_a_and_11_2_w() {
         voltage: 7.0,
         ambient_temperature: p.ambient_temperature,
         load_force: 0.0,
+        air_velocity: 0.0,
     })
     .unwrap();
     let o = a.outputs();

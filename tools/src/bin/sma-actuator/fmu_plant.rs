@@ -8,6 +8,7 @@ use fmi2_importer::{self as importer, Instance, Options, Status};
 use sma_actuator::fmi2::variables::VARIABLES;
 use sma_actuator::fmi2::GUID;
 use sma_actuator_tools::package;
+use sma_model::params::{Field, PARAMETERS};
 use sma_model::{Outputs, Parameters};
 use std::path::{Path, PathBuf};
 
@@ -93,13 +94,15 @@ impl Fmu {
             .iter()
             .partition(|(name, _)| *name == "ambient_temperature");
         self.set_reals(&parameters)?;
-        let branches = i32::try_from(params.branches)?;
-        let law = i32::try_from(params.constitutive_law)?;
-        let status = self.instance.set_integer(
-            &[vr("branches")?, vr("constitutive_law")?],
-            &[branches, law],
-        );
-        self.check(status, "fmi2SetInteger(branches, constitutive_law)")?;
+        // Every count of the parameter table (branches, levels, the law,
+        // the convection model, the pack), by its FMU name.
+        for spec in PARAMETERS {
+            if let Field::Count { get, .. } = spec.field {
+                let value = i32::try_from(get(params))?;
+                let status = self.instance.set_integer(&[vr(spec.name)?], &[value]);
+                self.check(status, &format!("fmi2SetInteger({})", spec.name))?;
+            }
+        }
         let status = self
             .instance
             .set_integer(&[vr("limit_action")?], &[limit_action]);

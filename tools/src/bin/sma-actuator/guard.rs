@@ -61,7 +61,7 @@ impl Guard {
                 .iter()
                 .map(|l| limits::describe(l, &self.params, &s.outputs, s.voltage))
                 .collect();
-            format!("at t = {} s {}", s.time, parts.join("; "))
+            format!("at t = {} s, {}", s.time, parts.join("; "))
         };
         if self.action == LimitAction::Discard && !now.state_limits().is_empty() {
             self.stopped = Some(why(now.state_limits()));

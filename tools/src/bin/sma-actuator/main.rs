@@ -52,6 +52,12 @@ enum Command {
     /// duration (a day, a year), under one or both constitutive laws, and
     /// which limit each run crosses when (the README's envelope tables).
     Envelope(envelope::EnvelopeArgs),
+    /// Size an SMA pack for a damper: search wire diameter, length,
+    /// branches, pennation angle, levels, modules and their wiring, and the
+    /// lever; screen analytically, co-simulate the survivors open-hold-close
+    /// against the damper, print the Pareto set (or which limit makes the
+    /// request impossible), and write CSV, JSON and PNG.
+    Size(sma_actuator_tools::sizing::command::SizeArgs),
 }
 
 fn main() -> ExitCode {
@@ -70,6 +76,9 @@ fn main() -> ExitCode {
         Command::Sweep(args) => studies::run_sweep_command(args).map_err(Into::into),
         Command::Hierarchy(args) => studies::run_hierarchy_command(args).map_err(Into::into),
         Command::Envelope(args) => envelope::run(args),
+        Command::Size(args) => {
+            sma_actuator_tools::sizing::command::run_size_command(args).map_err(Into::into)
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

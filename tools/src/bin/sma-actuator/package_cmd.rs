@@ -1,4 +1,6 @@
-//! `sma-actuator package`: gathers the parts of the `.fmu` and zips them.
+//! `sma-actuator package`: gathers the parts of the `.fmu` (one archive
+//! with both FMI 2.0 interfaces, Co-Simulation and Model Exchange, served
+//! by the same binary of each platform) and zips them.
 
 use clap::Args;
 use sma_actuator::fmi2::{variables::VARIABLES, GUID, MODEL_DESCRIPTION_XML, MODEL_IDENTIFIER};
@@ -13,7 +15,8 @@ const CDYLIB: &str = "libsma_actuator.so";
 /// Options of `package`.
 #[derive(Args, Debug)]
 pub struct PackageArgs {
-    /// Where to write the archive.
+    /// Where to write the archive (one .fmu for Co-Simulation and Model
+    /// Exchange).
     #[arg(
         long,
         value_name = "PATH",
@@ -41,12 +44,15 @@ pub struct PackageArgs {
     /// the platform's, 2.17]. Every binary gets the checks of
     /// `sma-actuator check-binary`; a native build needs this machine's
     /// glibc here (`getconf GNU_LIBC_VERSION`), and the .fmu then runs
-    /// only where glibc is at least as new.
+    /// only where glibc is as new as the binary needs, which
+    /// documentation/index.html states (read from the binary).
     #[arg(long, value_name = "VERSION", value_parser = parse_version)]
     pub glibc_max: Option<Version>,
-    /// Modelling notes for documentation/index.html: an HTML fragment, or
-    /// Markdown if the name ends in .md [default: docs/modelling.html, else
-    /// docs/modelling.md; a placeholder pointing to the README if neither].
+    /// Modelling notes for documentation/index.html (which also lists the
+    /// packaged platforms, what each binary needs, and both interfaces): an
+    /// HTML fragment, or Markdown if the name ends in .md [default:
+    /// docs/modelling.html, else docs/modelling.md; a placeholder pointing
+    /// to the README if neither].
     #[arg(long, value_name = "PATH")]
     pub modelling: Option<PathBuf>,
 }
@@ -67,12 +73,19 @@ pub fn run(args: &PackageArgs) -> Result<(), Box<dyn Error>> {
     let binaries = gather(args)?;
     let modelling = read_modelling(args.modelling.as_deref())?;
     let platforms: Vec<Platform> = binaries.iter().map(|b| b.platform).collect();
-    let documentation =
-        package::documentation_html(VARIABLES, GUID, &platforms, modelling.as_deref());
     let parts: Vec<(Platform, &[u8])> = binaries
         .iter()
         .map(|b| (b.platform, b.bytes.as_slice()))
         .collect();
+    // The page describes the very bytes that go in: their platforms and
+    // what each needs, and the interfaces of the description zipped beside.
+    let documentation = package::documentation_html(
+        VARIABLES,
+        GUID,
+        &package::interfaces(MODEL_DESCRIPTION_XML),
+        &package::packaged(&parts)?,
+        modelling.as_deref(),
+    );
     package::write_fmu(
         &args.out,
         &Contents {
@@ -83,8 +96,9 @@ pub fn run(args: &PackageArgs) -> Result<(), Box<dyn Error>> {
         },
     )?;
     println!(
-        "wrote {} ({} variables, GUID {GUID}) with",
+        "wrote {} (FMI 2.0 {}; {} variables, GUID {GUID}) with",
         args.out.display(),
+        package::interfaces(MODEL_DESCRIPTION_XML).join(" + "),
         VARIABLES.len()
     );
     for b in &binaries {
@@ -154,9 +168,13 @@ fn full_check(p: &Platform, from: &str, bytes: &[u8], opts: &Options) -> Result<
         Ok(report) if report.passed() => {
             if let (Some(given), Some(own)) = (&opts.glibc_max, p.glibc_max) {
                 if own.parse::<Version>().is_ok_and(|own| *given > own) {
+                    let needs = binary_check::glibc_needed(bytes)
+                        .ok()
+                        .flatten()
+                        .map_or("no versioned glibc".into(), |v| format!("glibc {v}"));
                     eprintln!(
                         "note: {from}: checked against glibc {given} (--glibc-max), not {own}: \
-                         the {} binary may need a glibc newer than the documentation says",
+                         the {} binary needs {needs}, which documentation/index.html states",
                         p.folder
                     );
                 }

@@ -85,6 +85,7 @@ impl Plant for Native {
             voltage,
             ambient_temperature: self.ambient,
             load_force: 0.0,
+            air_velocity: 0.0,
         })?;
         Ok(())
     }

@@ -10,7 +10,7 @@ use sma_model::params::ConstitutiveLaw;
 use sma_model::protocol::{Protocol, Sample, Summary};
 use sma_model::Parameters;
 use std::error::Error;
-use std::fs::{self, File};
+use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
@@ -41,17 +41,14 @@ pub struct SimulateArgs {
         allow_negative_numbers = true
     )]
     pub off_time: f64,
-    /// Number of pulses.
-    #[arg(long, default_value_t = 2, value_name = "N")]
-    pub cycles: u32,
-    /// End of the run [s].
-    #[arg(
-        long,
-        default_value_t = 50.0,
-        value_name = "S",
-        allow_negative_numbers = true
-    )]
-    pub stop_time: f64,
+    /// Number of pulses [default: 2, the paper's].
+    #[arg(long, value_name = "N")]
+    pub cycles: Option<u32>,
+    /// End of the run [s] [default: the end of the last cycle, cycles x
+    /// (on-time + off-time): 50 s for the paper's]. With --cycles, it must
+    /// not cut the last pulse.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub stop_time: Option<f64>,
     /// Output (communication) step [s]; the switch times are always added.
     #[arg(
         long,
@@ -110,16 +107,38 @@ impl SimulateArgs {
         options::finite("--voltage", self.voltage)?;
         options::positive("--on-time", self.on_time)?;
         options::non_negative("--off-time", self.off_time)?;
-        options::at_least("--cycles", self.cycles, 1)?;
-        options::positive("--stop-time", self.stop_time)?;
+        options::at_least("--cycles", self.cycles(), 1)?;
+        options::positive("--stop-time", self.stop_time())?;
+        if let (Some(n), Some(stop)) = (self.cycles, self.stop_time) {
+            let last_pulse_end = f64::from(n - 1) * (self.on_time + self.off_time) + self.on_time;
+            if stop < last_pulse_end {
+                return Err(format!(
+                    "--stop-time {stop} s ends before the last of --cycles {n} pulses ends \
+                     (at {last_pulse_end} s): give --stop-time {} (the end of cycle {n}) or \
+                     more, or fewer --cycles",
+                    f64::from(n) * (self.on_time + self.off_time)
+                ));
+            }
+        }
         options::positive("--output-step", self.output_step)?;
         options::at_most(
             "--output-step",
             self.output_step,
             "--stop-time",
-            self.stop_time,
+            self.stop_time(),
         )?;
-        options::positive("--relative-tolerance", self.relative_tolerance)
+        options::tolerance("--relative-tolerance", self.relative_tolerance)
+    }
+
+    /// The pulses: --cycles, or the paper's 2.
+    fn cycles(&self) -> u32 {
+        self.cycles.unwrap_or(Protocol::default().cycles)
+    }
+
+    /// The end: --stop-time, or the end of the last cycle.
+    fn stop_time(&self) -> f64 {
+        self.stop_time
+            .unwrap_or(f64::from(self.cycles()) * (self.on_time + self.off_time))
     }
 
     fn protocol(&self) -> Protocol {
@@ -127,8 +146,8 @@ impl SimulateArgs {
             voltage: self.voltage,
             on_time: self.on_time,
             off_time: self.off_time,
-            cycles: self.cycles,
-            stop_time: self.stop_time,
+            cycles: self.cycles(),
+            stop_time: self.stop_time(),
             output_step: self.output_step,
         }
     }
@@ -171,7 +190,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
     match &first.guard.stopped {
         Some(why) => Err(format!(
             "--limit-action discard: the run stopped {why}; the files hold the run up to the \
-             last point within the limits"
+             last point within the limits."
         )
         .into()),
         None => Ok(()),
@@ -258,10 +277,7 @@ fn print_table(protocol: &Protocol, runs: &[Run]) {
 
 /// Creates the parent folder of an output file.
 fn create_parent(path: &Path) -> Result<(), Box<dyn Error>> {
-    match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => Ok(fs::create_dir_all(dir)?),
-        _ => Ok(()),
-    }
+    Ok(sma_actuator_tools::studies::files::create_parent(path)?)
 }
 
 fn write_csv(path: &Path, samples: &[Sample]) -> Result<(), Box<dyn Error>> {

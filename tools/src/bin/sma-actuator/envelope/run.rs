@@ -92,6 +92,7 @@ pub fn run(
                 voltage: v,
                 ambient_temperature: p.ambient_temperature,
                 load_force: 0.0,
+                air_velocity: 0.0,
             })
             .map_err(|e| format!("at t = {} s: {e}", seg.start))?;
         let mut t = seg.start;
