@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper's three headlines, each as a table anyone can rerun (README,
+# The paper's three headlines, each as a table anyone can rerun (docs/validation.md,
 # "The paper's headlines"; docs/modelling.md, "Paper headlines"):
 #   1. hierarchy: the branch tables nearest the paper's N = 5 ratios;
 #   2. sensitivity: rho(K_x) with x0 held and with the preload K_x x0 held;

@@ -1,8 +1,12 @@
 """What the README tells a first-time user to run with fmpy: the paper's
 7 V protocol from docs/paper-7v-input.csv, through fmpy's command line
-(`fmpy simulate --input-file`) and through the README's Python snippet,
+(`fmpy simulate --input-file`) and through the README's Python snippets,
+run as they are written there, printing the figures their comments give,
 without a `missing input` warning; and the FMU's generation date."""
 
+import contextlib
+import io
+import os
 import re
 import subprocess
 import sys
@@ -41,6 +45,40 @@ def test_readme_snippet_is_quiet_and_gives_the_readme_figure(capfd):
     captured = capfd.readouterr()
     assert "missing input" not in captured.out + captured.err
     assert f"{res['muscle_force'].max():.1f}" == "225.4"
+
+
+README = driver.ROOT / "README.md"
+README_FMU = "target/fmu/SmaBipennateActuator.fmu"
+
+
+def readme_python_blocks():
+    """The README's ```python blocks, in order (the quick start)."""
+    return re.findall(r"^```python\n(.*?)^```", README.read_text(), flags=re.S | re.M)
+
+
+def printed_figures(block):
+    """The figures the README's comments say each print() gives: "# 225.4 N"."""
+    return re.findall(r"^print\(.*#\s*([-+0-9.]+ [^\s:,;()]+)", block, flags=re.M)
+
+
+def test_readme_python_blocks_print_the_figures_their_comments_give(capfd):
+    blocks = readme_python_blocks()
+    assert len(blocks) >= 2, "the README's quick start has a CS and an ME snippet"
+    namespace, cwd = {}, os.getcwd()
+    os.chdir(driver.ROOT)  # the README's paths are relative to the repository root
+    try:
+        for block in blocks:
+            expected = printed_figures(block)
+            assert expected, f"no `print(...)  # figure unit` in:\n{block}"
+            out = io.StringIO()
+            with contextlib.redirect_stdout(out):
+                exec(compile(block.replace(README_FMU, str(driver.FMU)), "README.md", "exec"),
+                     namespace)
+            assert out.getvalue().split("\n")[:-1] == expected, block
+    finally:
+        os.chdir(cwd)
+    captured = capfd.readouterr()
+    assert "missing input" not in captured.out + captured.err
 
 
 def test_generation_date_is_set():

@@ -1,7 +1,7 @@
 //! `hierarchy --fit-paper`: the search over branch tables is deterministic,
 //! stays within its bounds, and its ranking follows the stated distance;
 //! both parameter sets run under the chosen constitutive law; and the
-//! README's headline (Π n_k = 48 at 40° under the measured resistance gives
+//! headline of docs/validation.md (Π n_k = 48 at 40° under the measured resistance gives
 //! both of the paper's ratios within their printed precision) holds under
 //! either law, with each law's figures pinned.
 
@@ -252,7 +252,7 @@ struct Headline {
 }
 
 const HEADLINES: [Headline; 2] = [
-    // Eq (2) as printed: the figures of version 0.1 (README, paper_rate).
+    // Eq (2) as printed: the figures of version 0.1 (docs/validation.md, paper_rate).
     Headline {
         law: ConstitutiveLaw::PaperRate,
         n1_measured: (133.1, 242.7),

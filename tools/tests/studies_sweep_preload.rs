@@ -69,7 +69,7 @@ fn holding_the_preload_keeps_k_x_x0_and_changes_only_x0() {
 }
 
 /// Cycle-2 (overall) peak force [N] of Table 1 at K_x = 400 / 584 / 800 N/m,
-/// with x0 held and with K_x x0 held (README, "The paper's headlines").
+/// with x0 held and with K_x x0 held (docs/validation.md, "The paper's headlines").
 const ONE_FACTOR: [(ConstitutiveLaw, [f64; 3], [f64; 3]); 2] = [
     (
         ConstitutiveLaw::PaperRate,
@@ -88,7 +88,7 @@ fn with_the_preload_held_the_spring_stiffness_barely_moves_the_force() {
     // One factor at Table 1, K_x over the sweep's 400–800 N/m: with x0 held
     // a stiffer spring raises the pre-stress and the peak force falls (the
     // paper's sign); with K_x x0 held only −K_x Δx is left, a fraction of a
-    // newton. Either way the sweep's ρ(K_x) is at its noise level (README).
+    // newton. Either way the sweep's ρ(K_x) is at its noise level (docs/validation.md).
     for (law, x0_figures, preload_figures) in ONE_FACTOR {
         let force = |k: f64, hold: bool| {
             let mut p = Parameters::table1();
@@ -123,7 +123,7 @@ fn with_the_preload_held_the_spring_stiffness_barely_moves_the_force() {
 type Rho = (f64, f64, usize);
 
 /// The default 2500-sample sweep's [`Rho`] with x0 held and with the preload
-/// held (README, "The paper's headlines").
+/// held (docs/validation.md, "The paper's headlines").
 const RHO_K_X: [(ConstitutiveLaw, [Rho; 2]); 2] = [
     (
         ConstitutiveLaw::PaperRate,

@@ -91,7 +91,7 @@ mod tests {
 
     #[test]
     fn splitmix_gives_the_sweep_its_stream() {
-        // The sweep's default seed (the README's figures rest on it): the
+        // The sweep's default seed (the figures of docs/validation.md rest on it): the
         // reference C implementation's first outputs, and the first uniform
         // coordinate they map to. (The FMU's fuzzers pin their own seeds of
         // the same generator: tests/fmi/support_rng.rs at the workspace root.)

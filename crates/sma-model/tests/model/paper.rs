@@ -90,8 +90,8 @@ fn the_actuator_starts_at_rest_with_the_spring_preload() {
     assert_eq!(o.wire_temperature, p.ambient_temperature);
 }
 
-/// The main job's table (README, "What the model gives for the paper's
-/// experiment"), both forms of the constitutive law, to its printed digits:
+/// The main job's table (README, "The paper's experiment"; docs/validation.md),
+/// both forms of the constitutive law, to its printed digits:
 /// per cycle, peak force [N], peak stress [MPa], peak stroke [µm], ξ_min.
 #[test]
 fn the_main_jobs_table_under_both_laws() {

@@ -2,7 +2,7 @@
 //! voltages and for pulsed duty cycles (or a building's daily switching),
 //! the peak (and final) wire stress and temperature, and when each limit
 //! of physics::limits (the FMU's guard) is first crossed, over a run of
-//! 300 s to a year; one table per constitutive law. The README's envelope
+//! 300 s to a year; one table per constitutive law. The envelope
 //! tables are this output.
 
 mod run;

@@ -50,7 +50,7 @@ enum Command {
     /// The validity envelope: peak and final stress and temperature for
     /// steady voltages, duty cycles or a building schedule, over any
     /// duration (a day, a year), under one or both constitutive laws, and
-    /// which limit each run crosses when (the README's envelope tables).
+    /// which limit each run crosses when (the tables of docs/limits.md).
     Envelope(envelope::EnvelopeArgs),
     /// Size an SMA pack for a damper: search wire diameter, length,
     /// branches, pennation angle, levels, modules and their wiring, and the
