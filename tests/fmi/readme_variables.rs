@@ -1,10 +1,11 @@
 //! The README's variable table is the generated interface, not a copy that
 //! can drift: every variable of `modelDescription/variables.toml` (through the
-//! generated Rust table) has its row, with the same causality, type and unit.
+//! generated Rust table) has its row, with the same causality, type, unit,
+//! start and description; a failure prints the whole table to paste.
 
 use sma_actuator::fmi2::variables::{VariableSpec, VARIABLES};
 
-fn readme_rows() -> Vec<Vec<String>> {
+fn readme_rows() -> Vec<String> {
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
         .expect("README.md");
     let begin = readme
@@ -14,11 +15,7 @@ fn readme_rows() -> Vec<Vec<String>> {
     readme[begin..end]
         .lines()
         .filter(|l| l.starts_with("| `"))
-        .map(|l| {
-            l.split(" | ")
-                .map(|c| c.trim_matches(['|', ' ', '`']).to_string())
-                .collect()
-        })
+        .map(String::from)
         .collect()
 }
 
@@ -31,32 +28,32 @@ fn row_of(v: &VariableSpec) -> String {
         v.type_name,
         v.unit.unwrap_or(""),
         v.start.unwrap_or(""),
-        v.description
+        v.description.replace('|', "\\|")
     )
 }
 
 #[test]
-fn the_readme_lists_every_variable_with_its_causality_type_and_unit() {
+fn the_readme_lists_every_variable_with_its_causality_type_unit_start_and_description() {
     let rows = readme_rows();
     let listed: Vec<_> = VARIABLES
         .iter()
         .filter(|v| v.causality != "independent")
         .collect();
+    let table = || {
+        let header =
+            "| name | causality | type | unit | start | description |\n|---|---|---|---|---|---|";
+        let body: Vec<String> = listed.iter().map(|v| row_of(v)).collect();
+        format!("{header}\n{}", body.join("\n"))
+    };
     for (k, v) in listed.iter().enumerate() {
-        let row = rows.get(k);
-        let same = row.is_some_and(|r| {
-            r.len() >= 4
-                && r[0] == v.name
-                && r[1] == v.causality
-                && r[2] == v.type_name
-                && r[3] == v.unit.unwrap_or("")
-        });
+        let expected = row_of(v);
+        let same = rows.get(k) == Some(&expected);
         assert!(
             same,
-            "README.md's variable table, row {}: expected `{}`; paste this row there:\n{}",
+            "README.md's variable table, row {}: expected\n{expected}\npaste this table between \
+             the variables markers:\n{}",
             k + 1,
-            v.name,
-            row_of(v)
+            table()
         );
     }
     assert_eq!(rows.len(), listed.len(), "one row per variable, no other");

@@ -233,20 +233,198 @@ fn package_then_simulate_through_the_fmu_equals_the_native_run() {
         s(&fmu),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Every input from a file too: an ambient ramp, a load ramp with a jump,
+    // air (read only by cross_flow, which the last run sets).
+    let input = dir.join("inputs.csv");
+    std::fs::write(
+        &input,
+        "time,ambient_temperature,load_force,air_velocity\n\
+         0,300,0,0\n4,305,20,1\n4,305,-10,3\n12,295,-10,0\n",
+    )
+    .unwrap();
     let short = ["--stop-time", "12", "--output-step", "0.05"];
-    let mut csvs = Vec::new();
-    for (name, extra) in [("native", &[][..]), ("fmu", &["--fmu", s(&fmu)][..])] {
+    let with_file = ["--input", s(&input), "--param", "convection_model=2"];
+    for drive in [&[][..], &with_file[..]] {
+        let mut csvs = Vec::new();
+        for (name, extra) in [("native", &[][..]), ("fmu", &["--fmu", s(&fmu)][..])] {
+            let csv = dir.join(format!("{name}.csv"));
+            let png = dir.join(format!("{name}.png"));
+            let mut args = vec!["simulate", "--csv", s(&csv), "--plot", s(&png)];
+            args.extend(short);
+            args.extend(drive);
+            args.extend(extra);
+            let o = run(&args);
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            csvs.push(std::fs::read_to_string(&csv).unwrap());
+        }
+        // Same calls into the same physics: bit-identical, not merely close.
+        assert_eq!(csvs[0], csvs[1], "{drive:?}");
+    }
+}
+
+/// The columns of a `simulate` CSV by name.
+fn csv_columns(path: &Path) -> std::collections::HashMap<String, Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let names: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    for line in lines {
+        for (c, v) in line.split(',').enumerate() {
+            columns[c].push(v.parse().unwrap());
+        }
+    }
+    names.into_iter().zip(columns).collect()
+}
+
+#[test]
+fn an_input_file_of_the_papers_pulses_is_the_default_run_bit_for_bit() {
+    let dir = scratch("input-paper");
+    let mut outs = Vec::new();
+    for (name, extra) in [
+        ("default", &[][..]),
+        ("file", &["--input", "docs/paper-7v-input.csv"][..]),
+    ] {
         let csv = dir.join(format!("{name}.csv"));
         let png = dir.join(format!("{name}.png"));
         let mut args = vec!["simulate", "--csv", s(&csv), "--plot", s(&png)];
-        args.extend(short);
         args.extend(extra);
         let o = run(&args);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        csvs.push(std::fs::read_to_string(&csv).unwrap());
+        let table = stdout(&o)
+            .lines()
+            .filter(|l| l.starts_with("| "))
+            .collect::<Vec<_>>()
+            .join("\n");
+        outs.push((std::fs::read_to_string(&csv).unwrap(), table));
     }
-    // Same calls into the same physics: bit-identical, not merely close.
-    assert_eq!(csvs[0], csvs[1]);
+    assert_eq!(outs[0].0, outs[1].0, "the time series");
+    // The same inputs at every point: the paper's figures stay beside.
+    assert_eq!(outs[0].1, outs[1].1, "the table");
+    assert!(
+        outs[1]
+            .1
+            .contains("| peak force [N] | 2 | 225.4 | 150 | 105 |"),
+        "{}",
+        outs[1].1
+    );
+}
+
+#[test]
+fn load_force_is_the_native_actuator_under_that_load() {
+    use sma_model::protocol::{self, Protocol};
+    use sma_model::{Actuator, Parameters};
+    let dir = scratch("load-force");
+    let (csv, png) = (dir.join("load.csv"), dir.join("load.png"));
+    let (stop, step) = ("12", "0.05");
+    let o = run(&[
+        "simulate",
+        "--load-force",
+        "30",
+        "--stop-time",
+        stop,
+        "--output-step",
+        step,
+        "--csv",
+        s(&csv),
+        "--plot",
+        s(&png),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        stdout(&o).contains("no paper figures shown"),
+        "{}",
+        stdout(&o)
+    );
+    let cli = csv_columns(&csv);
+    // The reference: the model's own protocol runner under a 30 N load.
+    let config = radau5::SolverConfig {
+        rtol: 1e-8,
+        atol: 1e-8,
+        ..Default::default()
+    };
+    let mut actuator = Actuator::new(Parameters::default(), config).unwrap();
+    let p = Protocol {
+        stop_time: 12.0,
+        output_step: 0.05,
+        ..Protocol::default()
+    };
+    let mut force = Vec::new();
+    protocol::run(&mut actuator, &p, 298.15, 30.0, |s| {
+        force.push(s.outputs.muscle_force)
+    })
+    .unwrap();
+    assert_eq!(cli["muscle_force_N"], force);
+    // A load column of 30 N is the same run.
+    let file = dir.join("load-input.csv");
+    std::fs::write(&file, "time,load_force\n0,30\n").unwrap();
+    let csv2 = dir.join("load2.csv");
+    let o = run(&[
+        "simulate",
+        "--input",
+        s(&file),
+        "--stop-time",
+        stop,
+        "--output-step",
+        step,
+        "--csv",
+        s(&csv2),
+        "--plot",
+        s(&png),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap(),
+        std::fs::read_to_string(&csv2).unwrap()
+    );
+}
+
+#[test]
+fn input_files_and_inputs_given_twice_are_refused_by_name_rule_and_value() {
+    let dir = scratch("input-bad");
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "time,voltage,speed\n0,7,1\n").unwrap();
+    refused(
+        &["simulate", "--input", s(&bad)],
+        &[
+            "--input",
+            "bad.csv",
+            "column `speed` is not an input of the FMU",
+            "voltage, ambient_temperature, load_force, air_velocity",
+        ],
+    );
+    let missing = dir.join("missing.csv");
+    refused(
+        &["simulate", "--input", s(&missing)],
+        &["--input", "missing.csv", "cannot read it"],
+    );
+    refused(
+        &[
+            "simulate",
+            "--input",
+            "docs/paper-7v-input.csv",
+            "--voltage",
+            "5",
+        ],
+        &[
+            "--voltage 5",
+            "gives `voltage` too",
+            "leave out --voltage or the column",
+        ],
+    );
+    refused(
+        &[
+            "simulate",
+            "--input",
+            "docs/paper-7v-input.csv",
+            "--load-force",
+            "5",
+        ],
+        &["--load-force 5", "gives `load_force` too"],
+    );
+    refused(
+        &["simulate", "--load-force", "inf"],
+        &["--load-force", "finite"],
+    );
 }
 
 #[test]

@@ -99,3 +99,49 @@ fn measured_resistance_preset_draws_the_measured_1_6_a_and_11_2_w() {
     assert!((o.power - 11.2).abs() < 1e-12);
     assert_eq!(p.latent_heat, 0.0);
 }
+
+/// The state at initialization is martensite (ξ = 1) whatever the ambient:
+/// an ambient above A_f' is not "already austenite". Such a wire stays at
+/// ξ = 1 while it stays warm, heated or not (the reverse transformation
+/// needs heating through A_s'..A_f'), keeps ξ = 1 when cooled below M_f'
+/// (forward is complete already), and transforms when heated from there.
+#[test]
+fn a_wire_initialised_above_austenite_finish_is_martensite_until_cooled_and_reheated() {
+    let p = Parameters::table1();
+    let hot = p.austenite_finish + 20.0;
+    let mut q = p;
+    q.ambient_temperature = hot;
+    let mut a = Actuator::new(q, crate::common::config(1e-8)).unwrap();
+    let o = a.outputs();
+    assert_eq!(o.martensite_fraction, 1.0);
+    assert!(
+        hot > o.austenite_finish_effective,
+        "{hot} vs A_f' {}",
+        o.austenite_finish_effective
+    );
+    let inputs = |voltage, ambient| Inputs {
+        voltage,
+        ambient_temperature: ambient,
+        load_force: 0.0,
+        air_velocity: 0.0,
+    };
+    a.set_inputs(inputs(0.0, hot)).unwrap();
+    a.advance_to(100.0).unwrap();
+    assert_eq!(a.outputs().martensite_fraction, 1.0, "warm, unheated");
+    let mut b = Actuator::new(q, crate::common::config(1e-8)).unwrap();
+    b.set_inputs(inputs(7.0, hot)).unwrap();
+    b.advance_to(10.0).unwrap();
+    assert_eq!(b.outputs().martensite_fraction, 1.0, "warm, heated further");
+    a.set_inputs(inputs(0.0, p.ambient_temperature)).unwrap();
+    a.advance_to(300.0).unwrap();
+    let cold = a.outputs();
+    assert!(cold.wire_temperature < cold.martensite_finish_effective);
+    assert_eq!(cold.martensite_fraction, 1.0, "cooled");
+    a.set_inputs(inputs(7.0, p.ambient_temperature)).unwrap();
+    a.advance_to(310.0).unwrap();
+    assert!(
+        a.outputs().martensite_fraction < 0.95,
+        "reheated: {:?}",
+        a.outputs().martensite_fraction
+    );
+}

@@ -3,13 +3,14 @@
 //! dlopen it, instantiate with the archive's GUID, set parameters, initialize,
 //! then fmi2SetReal / fmi2DoStep / fmi2GetReal at each communication point.
 
+use crate::inputs;
 use crate::plant::{Plant, Res};
 use fmi2_importer::{self as importer, Instance, Options, Status};
 use sma_actuator::fmi2::variables::VARIABLES;
 use sma_actuator::fmi2::GUID;
 use sma_actuator_tools::package;
 use sma_model::params::{Field, PARAMETERS};
-use sma_model::{Outputs, Parameters};
+use sma_model::{Inputs, Outputs, Parameters};
 use std::path::{Path, PathBuf};
 
 /// The value reference of a variable of this interface.
@@ -47,7 +48,7 @@ impl Drop for TempDir {
 pub struct Fmu {
     instance: Instance<'static>,
     time: f64,
-    voltage_vr: u32,
+    input_vrs: [u32; 4],
     output_vrs: Vec<u32>,
     source: PathBuf,
     _dir: TempDir,
@@ -76,7 +77,12 @@ impl Fmu {
         let mut plant = Self {
             instance,
             time: 0.0,
-            voltage_vr: vr("voltage")?,
+            input_vrs: [
+                vr(inputs::NAMES[0])?,
+                vr(inputs::NAMES[1])?,
+                vr(inputs::NAMES[2])?,
+                vr(inputs::NAMES[3])?,
+            ],
             output_vrs: Outputs::NAMES.iter().map(|n| vr(n)).collect::<Res<_>>()?,
             source: fmu.to_path_buf(),
             _dir: dir,
@@ -163,9 +169,15 @@ fn check_guid(fmu: &Path) -> Res<()> {
 }
 
 impl Plant for Fmu {
-    fn set_voltage(&mut self, voltage: f64) -> Res<()> {
-        let status = self.instance.set_real(&[self.voltage_vr], &[voltage]);
-        self.check(status, "fmi2SetReal(voltage)")
+    fn set_inputs(&mut self, i: Inputs) -> Res<()> {
+        let values = [
+            i.voltage,
+            i.ambient_temperature,
+            i.load_force,
+            i.air_velocity,
+        ];
+        let status = self.instance.set_real(&self.input_vrs, &values);
+        self.check(status, "fmi2SetReal(the inputs)")
     }
 
     fn advance_to(&mut self, t: f64) -> Res<()> {

@@ -7,6 +7,7 @@ mod csv_out;
 mod envelope;
 mod fmu_plant;
 mod guard;
+mod inputs;
 mod package_cmd;
 mod panels;
 mod params;

@@ -2,8 +2,9 @@
 //! stepped by one loop so that both see exactly the same calls.
 
 use crate::guard::Guard;
+use crate::inputs::Schedule;
 use radau5::SolverConfig;
-use sma_model::protocol::{Protocol, Sample};
+use sma_model::protocol::Sample;
 use sma_model::{Actuator, Inputs, Outputs, Parameters};
 use std::error::Error;
 
@@ -12,8 +13,8 @@ pub type Res<T> = Result<T, Box<dyn Error>>;
 
 /// A simulated actuator that can be stepped between communication points.
 pub trait Plant {
-    /// Sets the supply voltage from the current time on.
-    fn set_voltage(&mut self, voltage: f64) -> Res<()>;
+    /// Sets the inputs from the current time on.
+    fn set_inputs(&mut self, inputs: Inputs) -> Res<()>;
     /// Integrates to the communication point `t`, landing exactly on it.
     fn advance_to(&mut self, t: f64) -> Res<()>;
     /// The outputs at the current time.
@@ -22,24 +23,23 @@ pub trait Plant {
     fn describe(&self) -> String;
 }
 
-/// Runs the protocol: at every grid point (t = 0 and each switch time
-/// included) set the voltage the protocol applies from there on, record
-/// the outputs, then advance to the next point. The switch times are
-/// grid points, so each voltage jump falls exactly on a communication point.
-/// Every sample passes `guard` (the validity limits); a sample it refuses
-/// ends the run before it.
-pub fn run(plant: &mut dyn Plant, protocol: &Protocol, guard: &mut Guard) -> Res<Vec<Sample>> {
-    let grid = protocol.grid();
+/// Runs the schedule: at every grid point (t = 0, each switch time and
+/// each input-file row included) set the inputs the schedule applies from
+/// there on, record the outputs, then advance to the next point. Each jump
+/// falls exactly on a communication point. Every sample passes `guard`
+/// (the validity limits); a sample it refuses ends the run before it.
+pub fn run(plant: &mut dyn Plant, schedule: &Schedule, guard: &mut Guard) -> Res<Vec<Sample>> {
+    let grid = schedule.grid();
     let mut samples = Vec::with_capacity(grid.len());
     for (i, &t) in grid.iter().enumerate() {
         if i > 0 {
             plant.advance_to(t)?;
         }
-        let voltage = protocol.voltage_at(t);
-        plant.set_voltage(voltage)?;
+        let inputs = schedule.at(t);
+        plant.set_inputs(inputs)?;
         let sample = Sample {
             time: t,
-            voltage,
+            voltage: inputs.voltage,
             outputs: plant.outputs()?,
         };
         if !guard.accept(&sample) {
@@ -63,30 +63,22 @@ pub fn solver_config(rtol: f64) -> SolverConfig {
 /// The model itself, called directly.
 pub struct Native {
     actuator: Actuator,
-    ambient: f64,
 }
 
 impl Native {
     /// A fresh actuator at t = 0.
     pub fn new(params: Parameters, config: SolverConfig) -> Res<Self> {
-        let ambient = params.ambient_temperature;
         Ok(Self {
             actuator: Actuator::new(params, config)?,
-            ambient,
         })
     }
 }
 
 impl Plant for Native {
-    fn set_voltage(&mut self, voltage: f64) -> Res<()> {
+    fn set_inputs(&mut self, inputs: Inputs) -> Res<()> {
         // Unchanged inputs are a no-op inside set_inputs: the solver only
         // restarts at a real jump.
-        self.actuator.set_inputs(Inputs {
-            voltage,
-            ambient_temperature: self.ambient,
-            load_force: 0.0,
-            air_velocity: 0.0,
-        })?;
+        self.actuator.set_inputs(inputs)?;
         Ok(())
     }
 

@@ -2,6 +2,7 @@
 //! per-cycle table, write the CSV and the plot.
 
 use crate::guard::{Guard, LimitAction};
+use crate::inputs::{InputFile, Schedule};
 use crate::plant::{self, Native, Plant};
 use crate::{csv_out, fmu_plant, panels, params, plot, table};
 use clap::Args;
@@ -17,14 +18,9 @@ use std::path::{Path, PathBuf};
 /// Options of `simulate`; the defaults are the paper's 7 V two-cycle run.
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
-    /// Supply voltage while a pulse is on [V].
-    #[arg(
-        long,
-        default_value_t = 7.0,
-        value_name = "V",
-        allow_negative_numbers = true
-    )]
-    pub voltage: f64,
+    /// Supply voltage while a pulse is on [V] [default: 7, the paper's].
+    #[arg(long, value_name = "V", allow_negative_numbers = true)]
+    pub voltage: Option<f64>,
     /// Length of each heating pulse [s].
     #[arg(
         long,
@@ -49,6 +45,21 @@ pub struct SimulateArgs {
     /// not cut the last pulse.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub stop_time: Option<f64>,
+    /// Constant external force on the arm, opposing the stroke [N] (the FMU's
+    /// input load_force) [default: 0, the paper's].
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub load_force: Option<f64>,
+    /// Inputs from a CSV file in fmpy's format: a `time` column [s], then any
+    /// of voltage [V], ambient_temperature [K], load_force [N], air_velocity
+    /// [m/s]; linear between rows, a repeated time is a jump, the first and
+    /// last rows held outside. Each input is held over a communication step
+    /// at its value at the step's start (as fmpy's Co-Simulation applies an
+    /// input file), and every row time is a communication point. A column
+    /// given replaces --voltage's pulses or --load-force; ambient_temperature
+    /// at t = 0 is also the initial wire temperature. --stop-time defaults
+    /// to the last row's time (without --cycles).
+    #[arg(long, value_name = "FILE.csv")]
+    pub input: Option<PathBuf>,
     /// Output (communication) step [s]; the switch times are always added.
     #[arg(
         long,
@@ -103,12 +114,14 @@ pub struct SimulateArgs {
 impl SimulateArgs {
     /// Refuses a bad option by name, rule and value (the protocol's own
     /// check below stays as the model's guard).
-    fn check(&self) -> Result<(), String> {
-        options::finite("--voltage", self.voltage)?;
+    fn check(&self, file: Option<&InputFile>) -> Result<(), String> {
+        options::finite("--voltage", self.voltage())?;
+        options::finite("--load-force", self.load_force.unwrap_or(0.0))?;
+        self.check_input_overlap(file)?;
         options::positive("--on-time", self.on_time)?;
         options::non_negative("--off-time", self.off_time)?;
         options::at_least("--cycles", self.cycles(), 1)?;
-        options::positive("--stop-time", self.stop_time())?;
+        options::positive("--stop-time", self.stop_time(file))?;
         if let (Some(n), Some(stop)) = (self.cycles, self.stop_time) {
             let last_pulse_end = f64::from(n - 1) * (self.on_time + self.off_time) + self.on_time;
             if stop < last_pulse_end {
@@ -125,9 +138,33 @@ impl SimulateArgs {
             "--output-step",
             self.output_step,
             "--stop-time",
-            self.stop_time(),
+            self.stop_time(file),
         )?;
         options::tolerance("--relative-tolerance", self.relative_tolerance)
+    }
+
+    /// An input given twice (an option and a column of --input) is refused.
+    fn check_input_overlap(&self, file: Option<&InputFile>) -> Result<(), String> {
+        let Some(file) = file else { return Ok(()) };
+        let path = self.input.as_deref().unwrap_or(Path::new("")).display();
+        let given = [
+            ("--voltage", "voltage", self.voltage),
+            ("--load-force", "load_force", self.load_force),
+        ];
+        for (option, column, value) in given {
+            if let (Some(v), true) = (value, file.gives(column)) {
+                return Err(format!(
+                    "{option} {v}: the --input file {path} gives `{column}` too; leave out \
+                     {option} or the column"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The pulse voltage: --voltage, or the paper's 7 V.
+    fn voltage(&self) -> f64 {
+        self.voltage.unwrap_or(Protocol::default().voltage)
     }
 
     /// The pulses: --cycles, or the paper's 2.
@@ -135,19 +172,23 @@ impl SimulateArgs {
         self.cycles.unwrap_or(Protocol::default().cycles)
     }
 
-    /// The end: --stop-time, or the end of the last cycle.
-    fn stop_time(&self) -> f64 {
-        self.stop_time
-            .unwrap_or(f64::from(self.cycles()) * (self.on_time + self.off_time))
+    /// The end: --stop-time, else the last row of --input (without
+    /// --cycles), else the end of the last cycle.
+    fn stop_time(&self, file: Option<&InputFile>) -> f64 {
+        let cycles_end = || f64::from(self.cycles()) * (self.on_time + self.off_time);
+        self.stop_time.unwrap_or_else(|| match (file, self.cycles) {
+            (Some(f), None) if f.last_time() > 0.0 => f.last_time(),
+            _ => cycles_end(),
+        })
     }
 
-    fn protocol(&self) -> Protocol {
+    fn protocol(&self, file: Option<&InputFile>) -> Protocol {
         Protocol {
-            voltage: self.voltage,
+            voltage: self.voltage(),
             on_time: self.on_time,
             off_time: self.off_time,
             cycles: self.cycles(),
-            stop_time: self.stop_time(),
+            stop_time: self.stop_time(file),
             output_step: self.output_step,
         }
     }
@@ -162,17 +203,26 @@ struct Run {
 
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
-    args.check()?;
-    let protocol = args.protocol();
+    let file = args.input.as_deref().map(InputFile::read).transpose()?;
+    args.check(file.as_ref())?;
+    let protocol = args.protocol(file.as_ref());
     protocol.validate()?;
-    let set = params::load(&params::Source {
+    let mut set = params::load(&params::Source {
         preset: args.preset.as_deref().unwrap_or("table1"),
         file: args.params.as_deref(),
         overrides: &args.overrides,
     })?;
     println!("parameter set: {}", set.name);
-    let first = run_once(args, &protocol, set.params)?;
-    print_operating_point(&protocol, &first.samples);
+    let schedule = Schedule {
+        protocol,
+        ambient_temperature: set.params.ambient_temperature,
+        load_force: args.load_force.unwrap_or(0.0),
+        file,
+    };
+    // The ambient at t = 0 is the initial wire temperature (as in the FMU).
+    set.params.ambient_temperature = schedule.at(0.0).ambient_temperature;
+    let first = run_once(args, &schedule, set.params)?;
+    print_operating_point(&first.samples);
     let mut runs = vec![first];
     if args.compare_laws {
         let mut other = set.params;
@@ -181,12 +231,16 @@ pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
             ConstitutiveLaw::PaperRate => ConstitutiveLaw::Integrated,
         }
         .code();
-        runs.push(run_once(args, &protocol, other)?);
+        runs.push(run_once(args, &schedule, other)?);
     }
-    print_table(&protocol, &runs);
+    print_table(&schedule, &runs);
     let first = &runs[0];
     write_csv(&args.csv, &first.samples)?;
-    write_plot(&args.plot, &set.name, &protocol, &first.samples)?;
+    write_plot(
+        &args.plot,
+        &title(args, &set.name, &protocol),
+        &first.samples,
+    )?;
     match &first.guard.stopped {
         Some(why) => Err(format!(
             "--limit-action discard: the run stopped {why}; the files hold the run up to the \
@@ -200,7 +254,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
 /// Runs the protocol once, natively or through the .fmu, and says how.
 fn run_once(
     args: &SimulateArgs,
-    protocol: &Protocol,
+    schedule: &Schedule,
     params: Parameters,
 ) -> Result<Run, Box<dyn Error>> {
     let mut plant: Box<dyn Plant> = match &args.fmu {
@@ -217,7 +271,7 @@ fn run_once(
     };
     let started = std::time::Instant::now();
     let mut guard = Guard::new(params, args.limit_action);
-    let samples = plant::run(plant.as_mut(), protocol, &mut guard)?;
+    let samples = plant::run(plant.as_mut(), schedule, &mut guard)?;
     let law = params.law();
     println!(
         "run ({} constitutive law): {}; {} communication points, {:.3} s wall time",
@@ -236,23 +290,26 @@ fn run_once(
     })
 }
 
-/// The electrical operating point at t = 0 (ξ = 1).
-fn print_operating_point(protocol: &Protocol, samples: &[Sample]) {
-    // The first sample carries the pulse voltage already (set at t = 0).
-    if let Some(first) = samples.first() {
-        let o = &first.outputs;
-        let current = protocol.voltage / o.resistance;
-        println!(
-            "resistance at t = 0 (martensite): {:.3} Ohm; at {} V: current {:.3} A, power {:.2} W",
-            o.resistance,
-            protocol.voltage,
-            current,
-            current * protocol.voltage
-        );
-    }
+/// The electrical operating point at t = 0 (ξ = 1), at the largest
+/// voltage the run applies.
+fn print_operating_point(samples: &[Sample]) {
+    let Some(first) = samples.first() else { return };
+    let resistance = first.outputs.resistance;
+    let voltage =
+        samples
+            .iter()
+            .map(|s| s.voltage)
+            .fold(0.0, |a: f64, v| if v.abs() > a.abs() { v } else { a });
+    let current = voltage / resistance;
+    println!(
+        "resistance at t = 0 (martensite): {resistance:.3} Ohm; at {voltage} V: current \
+         {current:.3} A, power {:.2} W",
+        current * voltage
+    );
 }
 
-fn print_table(protocol: &Protocol, runs: &[Run]) {
+fn print_table(schedule: &Schedule, runs: &[Run]) {
+    let protocol = &schedule.protocol;
     let summaries: Vec<Summary> = runs
         .iter()
         .map(|r| {
@@ -266,10 +323,16 @@ fn print_table(protocol: &Protocol, runs: &[Run]) {
         .iter()
         .map(|r| format!("model ({})", r.law.name()))
         .collect();
-    let paper = table::is_paper_protocol(protocol);
+    let protocol_alone = schedule.is_protocol_alone(&schedule.grid());
+    let paper = table::is_paper_protocol(protocol) && protocol_alone;
     println!();
     print!("{}", table::render(&names, &table::rows(&cycles, paper)));
-    if !paper {
+    if !protocol_alone {
+        println!(
+            "(inputs other than the paper's: cycles are the --on-time/--off-time windows; \
+             no paper figures shown)"
+        );
+    } else if !paper {
         println!("(not the paper's 7 V, 10 s on / 15 s off protocol: no paper figures shown)");
     }
     println!();
@@ -291,18 +354,24 @@ fn write_csv(path: &Path, samples: &[Sample]) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
-fn write_plot(
-    path: &Path,
-    name: &str,
-    protocol: &Protocol,
-    samples: &[Sample],
-) -> Result<(), Box<dyn Error>> {
+/// The plot's title: what drove the run and the parameter set.
+fn title(args: &SimulateArgs, name: &str, p: &Protocol) -> String {
+    let mut drive = match &args.input {
+        Some(file) => format!("inputs from {}", file.display()),
+        None => format!(
+            "{} V, {} s on / {} s off, {} cycle(s)",
+            p.voltage, p.on_time, p.off_time, p.cycles
+        ),
+    };
+    if let Some(load) = args.load_force {
+        drive.push_str(&format!(", load {load} N"));
+    }
+    format!("SMA bipennate actuator: {drive}; parameters: {name}")
+}
+
+fn write_plot(path: &Path, title: &str, samples: &[Sample]) -> Result<(), Box<dyn Error>> {
     create_parent(path)?;
-    let title = format!(
-        "SMA bipennate actuator: {} V, {} s on / {} s off, {} cycle(s); parameters: {name}",
-        protocol.voltage, protocol.on_time, protocol.off_time, protocol.cycles
-    );
-    plot::draw(path, &title, &panels::of(samples), (3, 2))
+    plot::draw(path, title, &panels::of(samples), (3, 2))
         .map_err(|e| format!("cannot draw {}: {e}", path.display()))?;
     println!("wrote {}", path.display());
     Ok(())
@@ -323,7 +392,7 @@ mod tests {
     #[test]
     fn defaults_are_the_papers_protocol_and_the_fmus_tolerance() {
         let w = Wrapper::parse_from(["simulate"]);
-        assert_eq!(w.args.protocol(), Protocol::default());
+        assert_eq!(w.args.protocol(None), Protocol::default());
         let start = VARIABLES
             .iter()
             .find(|v| v.name == "relative_tolerance")
