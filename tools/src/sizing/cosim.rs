@@ -18,6 +18,7 @@
 
 use super::damper::Linkage;
 use super::request::{Request, ARRIVAL};
+use super::screen;
 use super::space::Candidate;
 use radau5::SolverConfig;
 use sma_model::wire::Wire;
@@ -128,13 +129,11 @@ impl Thermostat {
     /// The thermostat of `candidate` at `ambient` (K).
     pub fn new(candidate: &Candidate, request: &Request, ambient: f64) -> Self {
         let p = candidate.parameters(request, ambient);
-        let wire = Wire::new(&p);
-        let air = request.air(ambient);
         let target = candidate.working_temperature;
-        let gain = wire.heat_capacity / CONTROL_TIME;
+        let gain = Wire::new(&p).heat_capacity / CONTROL_TIME;
         Self {
             target,
-            feedforward: wire.conductance_at(target, &air) * (target - ambient),
+            feedforward: screen::steady_loss(&p, request, target),
             gain,
             integral_gain: gain / INTEGRAL_TIME,
             integral: 0.0,
@@ -178,6 +177,54 @@ pub fn run(candidate: &Candidate, request: &Request, ambient: f64, record: bool)
     out
 }
 
+/// What the phase machine says at one point: go on in a phase, or done.
+enum Next {
+    Go(Phase),
+    Finished,
+}
+
+/// The open-hold-close sequence at time `t`: records the open and close
+/// times and the holding power in `f` as they happen; a missed time or
+/// peak limit is the run's [`Missed`].
+fn next_phase(
+    phase: Phase,
+    (t, angle, energy): (f64, f64, f64),
+    request: &Request,
+    f: &mut Figures,
+) -> Result<Next, Missed> {
+    let rotation = request.damper.rotation;
+    let next = match phase {
+        Phase::Open if angle >= (1.0 - ARRIVAL) * rotation => {
+            f.open_time = t;
+            f.opening_energy = energy;
+            Phase::Hold { since: t, energy }
+        }
+        Phase::Open if t >= request.open_time => return Err(Missed::OpenTime(angle)),
+        Phase::Hold { since, energy: e0 } if t >= since + request.hold_time => {
+            f.holding_power = (energy - e0) / (t - since);
+            Phase::Close(t)
+        }
+        Phase::Close(since) if angle <= ARRIVAL * rotation => {
+            f.close_time = t - since;
+            check_peaks(f, request)?;
+            return Ok(Next::Finished);
+        }
+        Phase::Close(since) if t - since >= request.close_time => {
+            return Err(Missed::CloseTime(angle))
+        }
+        other => other,
+    };
+    Ok(Next::Go(next))
+}
+
+/// The run's peaks so far, with the outputs just after the inputs were set.
+fn add_peaks(f: &mut Figures, now: &Outputs) {
+    f.peak_power = f.peak_power.max(now.power);
+    f.peak_current = f.peak_current.max(now.current.abs());
+    f.peak_stress = f.peak_stress.max(now.stress);
+    f.peak_temperature = f.peak_temperature.max(now.wire_temperature);
+}
+
 fn drive_loop(
     candidate: &Candidate,
     request: &Request,
@@ -192,10 +239,8 @@ fn drive_loop(
         damper: request.damper,
         ratio: candidate.lever_ratio,
     };
-    let rotation = request.damper.rotation;
     let mut thermostat = Thermostat::new(candidate, request, ambient);
     let (mut angle, mut force, mut phase) = (0.0, 0.0, Phase::Open);
-    let f = &mut out.figures;
     let mut t = 0.0;
     loop {
         let y = a.outputs();
@@ -203,27 +248,9 @@ fn drive_loop(
         let settled = linkage.settle(y.stroke + compliance * force, compliance, angle);
         (angle, force) = (settled.angle, settled.force);
         let energy = a.energy().electrical;
-        phase = match phase {
-            Phase::Open if angle >= (1.0 - ARRIVAL) * rotation => {
-                f.open_time = t;
-                f.opening_energy = energy;
-                Phase::Hold { since: t, energy }
-            }
-            Phase::Open if t >= request.open_time => return Err(Missed::OpenTime(angle)),
-            Phase::Hold {
-                since, energy: e0, ..
-            } if t >= since + request.hold_time => {
-                f.holding_power = (energy - e0) / (t - since);
-                Phase::Close(t)
-            }
-            Phase::Close(since) if angle <= ARRIVAL * rotation => {
-                f.close_time = t - since;
-                return check_peaks(f, request);
-            }
-            Phase::Close(since) if t - since >= request.close_time => {
-                return Err(Missed::CloseTime(angle))
-            }
-            other => other,
+        phase = match next_phase(phase, (t, angle, energy), request, &mut out.figures)? {
+            Next::Go(phase) => phase,
+            Next::Finished => return Ok(()),
         };
         let voltage = match phase {
             Phase::Open | Phase::Hold { .. } => drive(request, &mut thermostat, &y),
@@ -237,10 +264,7 @@ fn drive_loop(
         })
         .map_err(model)?;
         let now = a.outputs();
-        f.peak_power = f.peak_power.max(now.power);
-        f.peak_current = f.peak_current.max(now.current.abs());
-        f.peak_stress = f.peak_stress.max(now.stress);
-        f.peak_temperature = f.peak_temperature.max(now.wire_temperature);
+        add_peaks(&mut out.figures, &now);
         if record {
             out.samples.push(Sample {
                 time: t,

@@ -20,7 +20,7 @@ use super::space::{Candidate, Module};
 use radau5::SolverConfig;
 use sma_model::kinetics::Transformation;
 use sma_model::wire::Wire;
-use sma_model::{Actuator, Inputs, ModelError};
+use sma_model::{Actuator, Inputs, ModelError, Parameters};
 
 /// What one module does, held hot.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,9 +107,18 @@ fn heated(module: &Module, request: &Request, target: f64) -> Result<(Actuator, 
 /// The steady power (W) that holds one module's wire at `target` (K) in
 /// the request's coldest air.
 pub fn steady_power(module: &Module, request: &Request, target: f64) -> f64 {
-    let p = module.parameters(request, request.ambient_range.0);
-    let inputs = request.air(p.ambient_temperature);
-    Wire::new(&p).conductance_at(target, &inputs) * (target - p.ambient_temperature)
+    steady_loss(
+        &module.parameters(request, request.ambient_range.0),
+        request,
+        target,
+    )
+}
+
+/// The steady heat loss (W) of the wire of `p` at `target` (K) in the
+/// request's air at `p`'s ambient: the power that holds it there.
+pub fn steady_loss(p: &Parameters, request: &Request, target: f64) -> f64 {
+    let air = request.air(p.ambient_temperature);
+    Wire::new(p).conductance_at(target, &air) * (target - p.ambient_temperature)
 }
 
 /// The free stress a module may have hot: 80 % of the design stress, the
