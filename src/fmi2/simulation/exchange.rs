@@ -203,16 +203,16 @@ impl Simulation {
     /// relations frozen at the last event.
     pub fn indicators(&self, ni: usize) -> Outcome<[f64; INDICATORS]> {
         count(ni, INDICATORS, "ni", "event indicators")?;
-        let raw = self.raw_indicators()?;
-        let frozen = match (&self.exchange, self.mode) {
-            (Some(ex), mode) if mode != Mode::InitializationMode => ex.relations,
-            _ => return Ok(raw),
-        };
-        let a = self.view()?;
-        let switching = a
-            .kinetic_switching()
+        let (raw, switching) = self
+            .view()?
+            .indicators_with_switching()
             .map_err(|e| Failure::discard(e.to_string()))?;
-        Ok(with_hysteresis(&switching, &raw, &frozen))
+        match (&self.exchange, self.mode) {
+            (Some(ex), mode) if mode != Mode::InitializationMode => {
+                Ok(with_hysteresis(&switching, &raw, &ex.relations))
+            }
+            _ => Ok(raw),
+        }
     }
 
     /// The indicators without hysteresis: what the events are decided on.

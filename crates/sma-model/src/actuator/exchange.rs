@@ -9,7 +9,6 @@ use super::{check_inputs, Actuator, ModelError, NoEquilibrium};
 use crate::kinetics::{Branch, Switching};
 use crate::limits::{Indicators, Limit};
 use crate::model::{slot, state, InputTrack, Inputs, STRESS_SCALE};
-use radau5::{OdeSystem, MAX_EVENTS};
 
 /// What a located kinetic crossing did.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -124,18 +123,25 @@ impl Actuator {
     /// [`Indicators`]), so an importer locates a limit as exactly as a
     /// branch switch.
     pub fn event_indicators(&self) -> Result<[f64; INDICATORS], ModelError> {
-        let t = self.time;
-        let mut g = [0.0; MAX_EVENTS];
-        self.model.events(t, &self.state, &mut g);
+        Ok(self.indicators_with_switching()?.0)
+    }
+
+    /// [`Self::event_indicators`] and [`Self::kinetic_switching`] from one
+    /// evaluation of the model point (what an indicator with hysteresis
+    /// needs at every fmi2GetEventIndicators).
+    pub fn indicators_with_switching(
+        &self,
+    ) -> Result<([f64; INDICATORS], [Switching; KINETIC_INDICATORS]), ModelError> {
+        let parts = self.kinetic_switching()?;
         let temperature = self.state[slot::TEMPERATURE];
         let stress = self.state[slot::STRESS] * STRESS_SCALE;
         let voltage = self.inputs().voltage;
         let m = Indicators::at(self.params(), temperature, stress, voltage).state_margins();
-        let z = [g[0], g[1], m[0], m[1], m[2]];
+        let z = [parts[0].value(), parts[1].value(), m[0], m[1], m[2]];
         if z.iter().any(|v| v.is_nan()) {
-            return Err(ModelError::NoEquilibrium { t });
+            return Err(ModelError::NoEquilibrium { t: self.time });
         }
-        Ok(z)
+        Ok((z, parts))
     }
 
     /// The kinetic indicators (the first [`KINETIC_INDICATORS`] of
