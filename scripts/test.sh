@@ -80,11 +80,13 @@ else
         --glibc-max "$host_glibc" --out "$fmu"
 fi
 
-step "python venv (.venv)"
-if [ ! -x .venv/bin/python ]; then
-    python3 -m venv .venv
+# The venv is set-up, not a test: scripts/setup.sh makes it and stamps it
+# with the requirements it installed.
+step "python venv (.venv, from scripts/setup.sh)"
+if [ ! -x .venv/bin/python ] || [ "$(cat .venv/requirements.stamp 2>/dev/null)" != "$(bash scripts/venv-stamp.sh)" ]; then
+    echo ".venv is missing or set up from other requirements: run scripts/setup.sh, then again" >&2
+    exit 1
 fi
-.venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 
 step "cross-check tree (target/cross-check)"
 PATH="$PWD/.venv/bin:$PATH" bash scripts/cross/cross-check.sh "$fmu" target/cross-check "$target/release/sma-actuator"
