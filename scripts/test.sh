@@ -91,10 +91,18 @@ fi
 step "cross-check tree (target/cross-check)"
 PATH="$PWD/.venv/bin:$PATH" bash scripts/cross/cross-check.sh "$fmu" target/cross-check "$target/release/sma-actuator"
 
+# The FMI 3.0 description from the same interface (its binary is to come);
+# tests/python/test_fmi3_description.py checks it against the 3.0 schema.
+step "FMI 3.0 modelDescription.xml ($target/fmi3)"
+mkdir -p "$target/fmi3"
+cargo run --quiet --profile fast-release -p sma-codegen --example fmi3_description -- \
+    "$target/fmi3/modelDescription.xml"
+
 # On the packaged .fmu: with the cross part, its linux64 binary is the
 # zigbuilt glibc-2.17 .so that ships.
 step "pytest tests/python"
 SMA_ACTUATOR_BIN="$target/release/sma-actuator" SMA_ACTUATOR_FMU="$fmu" \
+    SMA_FMI3_DESCRIPTION="$target/fmi3/modelDescription.xml" \
     SMA_CROSS_CHECK_DIR=target/cross-check .venv/bin/python -m pytest tests/python
 
 # A second, independent importer: fmi-sim (crates.io, the rust-fmi project)

@@ -12,6 +12,7 @@ pub mod physics;
 pub mod rust;
 pub mod spec;
 pub mod xml;
+pub mod xml3;
 
 use std::path::Path;
 
@@ -21,12 +22,20 @@ pub const SOURCE: &str = "modelDescription/variables.toml";
 /// Reads and checks the interface at `workspace/modelDescription/variables.toml`
 /// and tells cargo to rerun the build script when it changes.
 pub fn load(workspace: &Path) -> spec::Interface {
-    let path = workspace.join(SOURCE);
-    println!("cargo:rerun-if-changed={}", path.display());
+    println!(
+        "cargo:rerun-if-changed={}",
+        workspace.join(SOURCE).display()
+    );
     println!(
         "cargo:rerun-if-changed={}",
         workspace.join("modelDescription/codegen").display()
     );
+    parse(workspace)
+}
+
+/// Reads and checks the interface (as [`load`], without cargo's output).
+pub fn parse(workspace: &Path) -> spec::Interface {
+    let path = workspace.join(SOURCE);
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{SOURCE}: {e}"));
     let interface: spec::Interface =
         toml::from_str(&text).unwrap_or_else(|e| panic!("{SOURCE}: {e}"));
@@ -43,13 +52,31 @@ pub fn write(path: &Path, text: &str) {
 
 /// FNV-1a (128 bit) over the canonical JSON of the parsed interface, so
 /// comments and layout of the TOML do not change it but any content does.
+/// The FMI 2.0 GUID: the FMI 3.0-only entries are not in that JSON.
 pub fn guid_of(interface: &spec::Interface) -> String {
+    let canonical = serde_json::to_string(interface).expect("plain data serializes");
+    guid_form(fnv1a(canonical.bytes()))
+}
+
+/// The FMI 3.0 instantiationToken: the same hash over the 2.0 interface,
+/// the 3.0 event indicators and the version, so it differs from the 2.0
+/// GUID and changes with either.
+pub fn instantiation_token_of(interface: &spec::Interface) -> String {
+    let two = serde_json::to_string(interface).expect("plain data serializes");
+    let three =
+        serde_json::to_string(&interface.fmi3_event_indicators).expect("plain data serializes");
+    let canonical = format!("3.0{two}{three}");
+    guid_form(fnv1a(canonical.bytes()))
+}
+
+fn fnv1a(bytes: impl Iterator<Item = u8>) -> u128 {
     const OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
     const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
-    let canonical = serde_json::to_string(interface).expect("plain data serializes");
-    let h = canonical
-        .bytes()
-        .fold(OFFSET, |h, b| (h ^ u128::from(b)).wrapping_mul(PRIME));
+    bytes.fold(OFFSET, |h, b| (h ^ u128::from(b)).wrapping_mul(PRIME))
+}
+
+/// 128 bits as `{8-4-4-4-12}` hex digits.
+fn guid_form(h: u128) -> String {
     let hex = format!("{h:032x}");
     format!(
         "{{{}-{}-{}-{}-{}}}",
@@ -70,6 +97,12 @@ pub fn generation_date_and_time(dir: &Path) -> String {
     // rerun it (watching git would rebuild the FMU after every commit), so a
     // fresh build, or SOURCE_DATE_EPOCH, is what pins the date.
     println!("cargo:rerun-if-env-changed=SOURCE_DATE_EPOCH");
+    source_date(dir)
+}
+
+/// [`generation_date_and_time`] without cargo's output (outside a build
+/// script).
+pub fn source_date(dir: &Path) -> String {
     const FALLBACK: i64 = 1_767_225_600; // 2026-01-01T00:00:00Z
     let secs = match std::env::var("SOURCE_DATE_EPOCH") {
         Ok(s) => s.trim().parse::<i64>().unwrap_or_else(|_| {

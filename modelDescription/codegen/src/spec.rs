@@ -23,6 +23,23 @@ pub struct Interface {
     pub type_definitions: Vec<TypeDefinition>,
     #[serde(rename = "variable")]
     pub variables: Vec<Variable>,
+    /// FMI 3.0 only: the event indicators as variables, in indicator order
+    /// (FMI 2.0 has only their number, `model.event_indicators`). Not part
+    /// of the FMI 2.0 interface, so not of its GUID.
+    #[serde(rename = "fmi3_event_indicator", default, skip_serializing)]
+    pub fmi3_event_indicators: Vec<EventIndicator>,
+}
+
+/// One FMI 3.0 event indicator: an existing continuous Real variable
+/// (`name` only), or a Float64 local of its own (`vr`, `unit`,
+/// `description` too).
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventIndicator {
+    pub name: String,
+    pub vr: Option<u32>,
+    pub unit: Option<String>,
+    pub description: Option<String>,
 }
 
 #[derive(Debug, Deserialize, Serialize)]
@@ -309,6 +326,50 @@ impl Interface {
             .filter(|v| v.causality == "independent");
         if independents.count() > 1 {
             return Err("more than one independent variable".into());
+        }
+        self.check_event_indicators(&names, &vrs)
+    }
+
+    /// The FMI 3.0 event indicators: one per indicator; a variable's name
+    /// names a continuous Real; an own one has a new name and value
+    /// reference, a description and a known unit (or none).
+    fn check_event_indicators(
+        &self,
+        names: &HashSet<&str>,
+        vrs: &HashSet<u32>,
+    ) -> Result<(), String> {
+        let declared = self.fmi3_event_indicators.len();
+        if declared != 0 && declared != self.model.event_indicators as usize {
+            return Err(format!(
+                "{declared} fmi3_event_indicator entries for model.event_indicators = {}",
+                self.model.event_indicators
+            ));
+        }
+        let (mut own_names, mut own_vrs) = (HashSet::new(), HashSet::new());
+        for e in &self.fmi3_event_indicators {
+            let fail = |why: &str| format!("fmi3_event_indicator `{}`: {why}", e.name);
+            let Some(vr) = e.vr else {
+                let v = self.find(&e.name).ok_or_else(|| fail("no such variable"))?;
+                if v.type_name != "Real" || v.variability != "continuous" {
+                    return Err(fail("an event indicator must be a continuous Real"));
+                }
+                continue;
+            };
+            check_name(&e.name).map_err(|why| fail(&why))?;
+            if names.contains(e.name.as_str()) || !own_names.insert(e.name.as_str()) {
+                return Err(fail("name is that of another variable"));
+            }
+            if vrs.contains(&vr) || !own_vrs.insert(vr) {
+                return Err(fail("value reference is not unique"));
+            }
+            if e.description.is_none() {
+                return Err(fail("an own variable needs a description"));
+            }
+            if let Some(u) = &e.unit {
+                if !self.units.iter().any(|d| &d.name == u) {
+                    return Err(fail("unit is not defined"));
+                }
+            }
         }
         Ok(())
     }

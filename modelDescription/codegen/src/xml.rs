@@ -6,10 +6,10 @@ use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::io;
 
-type W = Writer<Vec<u8>>;
+pub(crate) type W = Writer<Vec<u8>>;
 
 /// Attribute list with owned values; empty values are left out.
-type Attrs<'a> = Vec<(&'a str, String)>;
+pub(crate) type Attrs<'a> = Vec<(&'a str, String)>;
 
 /// Writes the whole document; `generated` is `generationDateAndTime`.
 pub fn model_description(
@@ -52,7 +52,7 @@ pub fn model_description(
     Ok(text)
 }
 
-fn element<F>(w: &mut W, name: &str, attrs: &Attrs, inner: F) -> io::Result<()>
+pub(crate) fn element<F>(w: &mut W, name: &str, attrs: &Attrs, inner: F) -> io::Result<()>
 where
     F: FnOnce(&mut W) -> io::Result<()>,
 {
@@ -63,7 +63,7 @@ where
     Ok(())
 }
 
-fn empty(w: &mut W, name: &str, attrs: &Attrs) -> io::Result<()> {
+pub(crate) fn empty(w: &mut W, name: &str, attrs: &Attrs) -> io::Result<()> {
     let pairs = attrs.iter().map(|(k, v)| (*k, v.as_str()));
     w.create_element(name)
         .with_attributes(pairs)
@@ -106,7 +106,7 @@ fn model_exchange(w: &mut W, spec: &Interface) -> io::Result<()> {
     empty(w, "ModelExchange", &attrs)
 }
 
-fn unit_definitions(w: &mut W, units: &[Unit]) -> io::Result<()> {
+pub(crate) fn unit_definitions(w: &mut W, units: &[Unit]) -> io::Result<()> {
     element(w, "UnitDefinitions", &vec![], |w| {
         for u in units {
             unit(w, u)?;
@@ -173,7 +173,7 @@ fn unit(w: &mut W, u: &Unit) -> io::Result<()> {
     })
 }
 
-fn log_categories(w: &mut W, spec: &Interface) -> io::Result<()> {
+pub(crate) fn log_categories(w: &mut W, spec: &Interface) -> io::Result<()> {
     element(w, "LogCategories", &vec![], |w| {
         for c in &spec.log_categories {
             let attrs = vec![
@@ -186,7 +186,7 @@ fn log_categories(w: &mut W, spec: &Interface) -> io::Result<()> {
     })
 }
 
-fn default_experiment(w: &mut W, spec: &Interface) -> io::Result<()> {
+pub(crate) fn default_experiment(w: &mut W, spec: &Interface) -> io::Result<()> {
     let e = &spec.default_experiment;
     let attrs: Attrs = vec![
         ("startTime", format_real(e.start_time)),

@@ -1,0 +1,220 @@
+//! modelDescription.xml for FMI 3.0 (Model Exchange and Co-Simulation) from
+//! the same validated interface as the 2.0 one ([`super::xml`]): the same
+//! variables, names, value references, units and descriptions; Real is
+//! Float64 and Integer Int32; value references (not indices) in
+//! ModelStructure; the event indicators as variables
+//! (`fmi3_event_indicator` in the TOML).
+
+use super::spec::{format_real, Interface, Variable};
+use super::xml::{default_experiment, element, empty, log_categories, unit_definitions, Attrs, W};
+use quick_xml::events::{BytesDecl, Event};
+use quick_xml::Writer;
+use std::io;
+
+/// Writes the whole document; `token` is `instantiationToken`, `generated`
+/// `generationDateAndTime`.
+pub fn model_description(
+    spec: &Interface,
+    token: &str,
+    version: &str,
+    generated: &str,
+) -> io::Result<String> {
+    if !spec.type_definitions.is_empty() {
+        // Importers that matter here drop Enumerations; the interface has none.
+        return Err(io::Error::other(
+            "FMI 3.0: Enumeration types are not written",
+        ));
+    }
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    let m = &spec.model;
+    let root: Attrs = vec![
+        ("fmiVersion", "3.0".into()),
+        ("modelName", m.model_name.clone()),
+        ("instantiationToken", token.into()),
+        ("description", m.description.clone()),
+        ("author", m.author.clone()),
+        ("version", version.into()),
+        ("license", m.license.clone()),
+        (
+            "generationTool",
+            format!("sma-actuator {version} build.rs (quick-xml)"),
+        ),
+        ("generationDateAndTime", generated.into()),
+        ("variableNamingConvention", "structured".into()),
+    ];
+    element(&mut w, "fmiModelDescription", &root, |w| {
+        model_exchange(w, spec)?;
+        co_simulation(w, spec)?;
+        unit_definitions(w, &spec.units)?;
+        log_categories(w, spec)?;
+        default_experiment(w, spec)?;
+        model_variables(w, spec)?;
+        model_structure(w, spec)
+    })?;
+    let mut text = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
+    text.push('\n');
+    Ok(text)
+}
+
+/// The capabilities both interfaces share (FMI 3.0 spelling).
+fn common_flags(spec: &Interface) -> Attrs<'static> {
+    let flag = |name, on: bool| (name, on.to_string());
+    vec![
+        ("modelIdentifier", spec.model.model_identifier.clone()),
+        flag("needsExecutionTool", false),
+        flag("canBeInstantiatedOnlyOncePerProcess", false),
+        flag("canGetAndSetFMUState", true),
+        flag("canSerializeFMUState", true),
+        flag("providesDirectionalDerivatives", true),
+    ]
+}
+
+fn model_exchange(w: &mut W, spec: &Interface) -> io::Result<()> {
+    let mut attrs = common_flags(spec);
+    attrs.push(("needsCompletedIntegratorStep", "true".into()));
+    empty(w, "ModelExchange", &attrs)
+}
+
+/// Co-Simulation as the 2.0 one: variable steps, first output
+/// derivatives; no early return and no event mode declared.
+fn co_simulation(w: &mut W, spec: &Interface) -> io::Result<()> {
+    let mut attrs = common_flags(spec);
+    attrs.extend([
+        ("canHandleVariableCommunicationStepSize", "true".into()),
+        ("maxOutputDerivativeOrder", "1".into()),
+        ("mightReturnEarlyFromDoStep", "false".into()),
+        ("hasEventMode", "false".into()),
+    ]);
+    empty(w, "CoSimulation", &attrs)
+}
+
+/// The FMI 3.0 element of a variable type.
+fn type_element(type_name: &str) -> io::Result<&'static str> {
+    match type_name {
+        "Real" => Ok("Float64"),
+        "Integer" => Ok("Int32"),
+        "Boolean" => Ok("Boolean"),
+        "String" => Ok("String"),
+        other => Err(io::Error::other(format!(
+            "FMI 3.0: no element for type {other}"
+        ))),
+    }
+}
+
+fn model_variables(w: &mut W, spec: &Interface) -> io::Result<()> {
+    element(w, "ModelVariables", &vec![], |w| {
+        for v in &spec.variables {
+            variable(w, spec, v)?;
+        }
+        for e in spec.fmi3_event_indicators.iter() {
+            let Some(vr) = e.vr else { continue };
+            let mut attrs: Attrs = vec![
+                ("name", e.name.clone()),
+                ("valueReference", vr.to_string()),
+                ("description", e.description.clone().unwrap_or_default()),
+                ("causality", "local".into()),
+                ("variability", "continuous".into()),
+                ("initial", "calculated".into()),
+            ];
+            if let Some(u) = &e.unit {
+                attrs.push(("unit", u.clone()));
+            }
+            empty(w, "Float64", &attrs)?;
+        }
+        Ok(())
+    })
+}
+
+/// One variable: FMI 3.0 puts the type's attributes on the variable.
+fn variable(w: &mut W, spec: &Interface, v: &Variable) -> io::Result<()> {
+    let mut attrs: Attrs = vec![
+        ("name", v.name.clone()),
+        ("valueReference", v.vr.to_string()),
+        ("description", v.description.clone()),
+        ("causality", v.causality.clone()),
+        ("variability", v.variability.clone()),
+    ];
+    let optional = [
+        ("initial", v.initial.clone()),
+        ("unit", v.unit.clone()),
+        ("displayUnit", v.display_unit.clone()),
+        ("min", v.min.map(|x| x.to_string())),
+        ("max", v.max.map(|x| x.to_string())),
+        ("start", v.start_text()),
+        (
+            "derivative",
+            v.derivative.as_deref().map(|s| vr_of(spec, s)),
+        ),
+        ("nominal", v.nominal.map(format_real)),
+    ];
+    attrs.extend(optional.into_iter().filter_map(|(k, x)| x.map(|x| (k, x))));
+    empty(w, type_element(&v.type_name)?, &attrs)
+}
+
+/// The value reference of the variable named `name` (validated).
+fn vr_of(spec: &Interface, name: &str) -> String {
+    spec.find(name).expect("validated name").vr.to_string()
+}
+
+fn model_structure(w: &mut W, spec: &Interface) -> io::Result<()> {
+    element(w, "ModelStructure", &vec![], |w| {
+        for v in spec.variables.iter().filter(|v| v.causality == "output") {
+            unknown(w, spec, "Output", v.vr, v.depends_on.as_deref())?;
+        }
+        for v in spec.derivatives() {
+            unknown(
+                w,
+                spec,
+                "ContinuousStateDerivative",
+                v.vr,
+                v.depends_on.as_deref(),
+            )?;
+        }
+        for v in spec.variables.iter().filter(|v| spec.is_initial_unknown(v)) {
+            unknown(
+                w,
+                spec,
+                "InitialUnknown",
+                v.vr,
+                v.initial_depends_on.as_deref(),
+            )?;
+        }
+        for e in &spec.fmi3_event_indicators {
+            let vr =
+                e.vr.unwrap_or_else(|| spec.find(&e.name).expect("validated name").vr);
+            empty(
+                w,
+                "EventIndicator",
+                &vec![("valueReference", vr.to_string())],
+            )?;
+        }
+        Ok(())
+    })
+}
+
+/// An unknown of ModelStructure; `deps` None leaves `dependencies` out
+/// (depends on all knowns), an empty list writes `dependencies=""`.
+fn unknown(
+    w: &mut W,
+    spec: &Interface,
+    element_name: &str,
+    vr: u32,
+    deps: Option<&[String]>,
+) -> io::Result<()> {
+    let mut attrs: Attrs = vec![("valueReference", vr.to_string())];
+    if let Some(deps) = deps {
+        let mut vrs: Vec<u32> = deps
+            .iter()
+            .map(|d| spec.find(d).expect("validated name").vr)
+            .collect();
+        vrs.sort_unstable();
+        let list: Vec<String> = vrs.iter().map(u32::to_string).collect();
+        attrs.push(("dependencies", list.join(" ")));
+        if !list.is_empty() {
+            // Every dependency here is nonlinear or has a time-varying factor.
+            attrs.push(("dependenciesKind", vec!["dependent"; list.len()].join(" ")));
+        }
+    }
+    empty(w, element_name, &attrs)
+}

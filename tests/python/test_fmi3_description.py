@@ -1,0 +1,55 @@
+"""The FMI 3.0 modelDescription.xml, written from the same
+modelDescription/variables.toml as the 2.0 one (the FMI 3.0 binary is not
+built yet): valid against fmpy's FMI 3.0 schema, no problem by fmpy's
+checks (variable names, model structure), and the same variables as the
+2.0 archive: names, value references, units, descriptions, start values.
+
+scripts/test.sh writes it (`cargo run -p sma-codegen --example
+fmi3_description`) and passes its path as SMA_FMI3_DESCRIPTION; without it
+the tests skip, except under CI."""
+
+import os
+
+import pytest
+from fmpy import read_model_description
+from fmpy.validation import validate_model_description
+
+import driver
+
+
+@pytest.fixture(scope="module")
+def fmi3():
+    path = os.environ.get("SMA_FMI3_DESCRIPTION")
+    if not path or not os.path.isfile(path):
+        msg = "no FMI 3.0 description (SMA_FMI3_DESCRIPTION; scripts/test.sh writes it)"
+        if os.environ.get("CI"):
+            pytest.fail(f"CI is set: {msg}")
+        pytest.skip(msg)
+    return read_model_description(path, validate=True)  # the FMI 3.0 XSD
+
+
+def test_the_description_has_no_problem_by_fmpys_checks(fmi3):
+    assert fmi3.fmiVersion == "3.0"
+    assert validate_model_description(fmi3, validate_variable_names=True,
+                                      validate_model_structure=True) == []
+
+
+def test_every_fmi2_variable_is_there_with_the_same_attributes(fmi3):
+    fmi2 = read_model_description(str(driver.FMU))
+    three = {v.name: v for v in fmi3.modelVariables}
+    types = {"Real": "Float64", "Integer": "Int32"}
+    for v in fmi2.modelVariables:
+        w = three[v.name]
+        assert (w.valueReference, w.causality, w.variability, w.initial) == \
+            (v.valueReference, v.causality, v.variability, v.initial), v.name
+        assert (w.type, w.unit, w.description, w.start) == \
+            (types[v.type], v.unit, v.description, v.start), v.name
+
+
+def test_both_interfaces_with_the_same_states_and_five_event_indicators(fmi3):
+    fmi2 = read_model_description(str(driver.FMU))
+    assert fmi3.modelExchange and fmi3.coSimulation
+    assert fmi3.modelExchange.modelIdentifier == fmi2.coSimulation.modelIdentifier
+    assert [d.variable.name for d in fmi3.derivatives] == [d.variable.name for d in fmi2.derivatives]
+    assert len(fmi3.eventIndicators) == fmi2.numberOfEventIndicators == 5
+    assert fmi3.instantiationToken != fmi2.guid
