@@ -18,13 +18,37 @@ pub fn model_description(
     version: &str,
     generated: &str,
 ) -> io::Result<String> {
-    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    let mut root = root_attrs(spec, ("2.0", "guid", guid), version, generated);
+    root.push((
+        "numberOfEventIndicators",
+        spec.model.event_indicators.to_string(),
+    ));
+    document(&root, |w| {
+        model_exchange(w, spec)?;
+        co_simulation(w, spec)?;
+        unit_definitions(w, &spec.units)?;
+        type_definitions(w, spec)?;
+        log_categories(w, spec)?;
+        default_experiment(w, spec)?;
+        model_variables(w, spec)?;
+        model_structure(w, spec)
+    })
+}
+
+/// The root element's attributes both versions have, in this order;
+/// `(fmi_version, id_name, id)`: "2.0", "guid" or "3.0",
+/// "instantiationToken".
+pub(crate) fn root_attrs<'a>(
+    spec: &Interface,
+    (fmi_version, id_name, id): (&str, &'a str, &str),
+    version: &str,
+    generated: &str,
+) -> Attrs<'a> {
     let m = &spec.model;
-    let root: Attrs = vec![
-        ("fmiVersion", "2.0".into()),
+    vec![
+        ("fmiVersion", fmi_version.into()),
         ("modelName", m.model_name.clone()),
-        ("guid", guid.into()),
+        (id_name, id.into()),
         ("description", m.description.clone()),
         ("author", m.author.clone()),
         ("version", version.into()),
@@ -35,18 +59,18 @@ pub fn model_description(
         ),
         ("generationDateAndTime", generated.into()),
         ("variableNamingConvention", "structured".into()),
-        ("numberOfEventIndicators", m.event_indicators.to_string()),
-    ];
-    element(&mut w, "fmiModelDescription", &root, |w| {
-        model_exchange(w, spec)?;
-        co_simulation(w, spec)?;
-        unit_definitions(w, &spec.units)?;
-        type_definitions(w, spec)?;
-        log_categories(w, spec)?;
-        default_experiment(w, spec)?;
-        model_variables(w, spec)?;
-        model_structure(w, spec)
-    })?;
+    ]
+}
+
+/// The whole document: the XML declaration and `fmiModelDescription` with
+/// `root` and the content `body` writes.
+pub(crate) fn document<F>(root: &Attrs, body: F) -> io::Result<String>
+where
+    F: FnOnce(&mut W) -> io::Result<()>,
+{
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    element(&mut w, "fmiModelDescription", root, body)?;
     let mut text = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
     text.push('\n');
     Ok(text)
@@ -278,14 +302,20 @@ fn model_structure(w: &mut W, spec: &Interface) -> io::Result<()> {
 fn unknown(w: &mut W, spec: &Interface, v: &Variable, deps: Option<&[String]>) -> io::Result<()> {
     let mut attrs: Attrs = vec![("index", spec.index_of(&v.name).to_string())];
     if let Some(deps) = deps {
-        let mut indices: Vec<usize> = deps.iter().map(|d| spec.index_of(d)).collect();
-        indices.sort_unstable();
-        let list: Vec<String> = indices.iter().map(usize::to_string).collect();
-        attrs.push(("dependencies", list.join(" ")));
-        if !list.is_empty() {
-            // Every dependency here is nonlinear or has a time-varying factor.
-            attrs.push(("dependenciesKind", vec!["dependent"; list.len()].join(" ")));
-        }
+        let indices = deps.iter().map(|d| spec.index_of(d) as u64).collect();
+        attrs.extend(dependencies(indices));
     }
     empty(w, "Unknown", &attrs)
+}
+
+/// `dependencies` (sorted) and, unless empty, `dependenciesKind`.
+pub(crate) fn dependencies(mut ids: Vec<u64>) -> Attrs<'static> {
+    ids.sort_unstable();
+    let list: Vec<String> = ids.iter().map(u64::to_string).collect();
+    let mut attrs: Attrs = vec![("dependencies", list.join(" "))];
+    if !list.is_empty() {
+        // Every dependency here is nonlinear or has a time-varying factor.
+        attrs.push(("dependenciesKind", vec!["dependent"; list.len()].join(" ")));
+    }
+    attrs
 }

@@ -6,9 +6,10 @@
 //! (`fmi3_event_indicator` in the TOML).
 
 use super::spec::{format_real, Interface, Variable};
-use super::xml::{default_experiment, element, empty, log_categories, unit_definitions, Attrs, W};
-use quick_xml::events::{BytesDecl, Event};
-use quick_xml::Writer;
+use super::xml::{
+    default_experiment, dependencies, document, element, empty, log_categories, root_attrs,
+    unit_definitions, Attrs, W,
+};
 use std::io;
 
 /// Writes the whole document; `token` is `instantiationToken`, `generated`
@@ -25,25 +26,13 @@ pub fn model_description(
             "FMI 3.0: Enumeration types are not written",
         ));
     }
-    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let m = &spec.model;
-    let root: Attrs = vec![
-        ("fmiVersion", "3.0".into()),
-        ("modelName", m.model_name.clone()),
-        ("instantiationToken", token.into()),
-        ("description", m.description.clone()),
-        ("author", m.author.clone()),
-        ("version", version.into()),
-        ("license", m.license.clone()),
-        (
-            "generationTool",
-            format!("sma-actuator {version} build.rs (quick-xml)"),
-        ),
-        ("generationDateAndTime", generated.into()),
-        ("variableNamingConvention", "structured".into()),
-    ];
-    element(&mut w, "fmiModelDescription", &root, |w| {
+    let root = root_attrs(
+        spec,
+        ("3.0", "instantiationToken", token),
+        version,
+        generated,
+    );
+    document(&root, |w| {
         model_exchange(w, spec)?;
         co_simulation(w, spec)?;
         unit_definitions(w, &spec.units)?;
@@ -51,10 +40,7 @@ pub fn model_description(
         default_experiment(w, spec)?;
         model_variables(w, spec)?;
         model_structure(w, spec)
-    })?;
-    let mut text = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
-    text.push('\n');
-    Ok(text)
+    })
 }
 
 /// The capabilities both interfaces share (FMI 3.0 spelling).
@@ -204,17 +190,11 @@ fn unknown(
 ) -> io::Result<()> {
     let mut attrs: Attrs = vec![("valueReference", vr.to_string())];
     if let Some(deps) = deps {
-        let mut vrs: Vec<u32> = deps
+        let vrs = deps
             .iter()
-            .map(|d| spec.find(d).expect("validated name").vr)
+            .map(|d| u64::from(spec.find(d).expect("validated name").vr))
             .collect();
-        vrs.sort_unstable();
-        let list: Vec<String> = vrs.iter().map(u32::to_string).collect();
-        attrs.push(("dependencies", list.join(" ")));
-        if !list.is_empty() {
-            // Every dependency here is nonlinear or has a time-varying factor.
-            attrs.push(("dependenciesKind", vec!["dependent"; list.len()].join(" ")));
-        }
+        attrs.extend(dependencies(vrs));
     }
     empty(w, element_name, &attrs)
 }
