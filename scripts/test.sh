@@ -30,6 +30,14 @@ if ! bash scripts/cross/have-toolchains.sh; then
     cross=0
 fi
 
+# The venv is set-up, not a test: scripts/setup.sh makes it and stamps it
+# with the requirements it installed. Checked first, so a missing one does
+# not wait for the builds.
+if [ ! -x .venv/bin/python ] || [ "$(cat .venv/requirements.stamp 2>/dev/null)" != "$(bash scripts/venv-stamp.sh)" ]; then
+    echo ".venv is missing or set up from other requirements: run scripts/setup.sh, then again" >&2
+    exit 1
+fi
+
 step "cargo fmt --check"
 cargo fmt --all -- --check
 
@@ -80,13 +88,6 @@ else
         --glibc-max "$host_glibc" --out "$fmu"
 fi
 
-# The venv is set-up, not a test: scripts/setup.sh makes it and stamps it
-# with the requirements it installed.
-step "python venv (.venv, from scripts/setup.sh)"
-if [ ! -x .venv/bin/python ] || [ "$(cat .venv/requirements.stamp 2>/dev/null)" != "$(bash scripts/venv-stamp.sh)" ]; then
-    echo ".venv is missing or set up from other requirements: run scripts/setup.sh, then again" >&2
-    exit 1
-fi
 
 step "cross-check tree (target/cross-check)"
 PATH="$PWD/.venv/bin:$PATH" bash scripts/cross/cross-check.sh "$fmu" target/cross-check "$target/release/sma-actuator"
