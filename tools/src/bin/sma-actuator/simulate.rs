@@ -57,7 +57,10 @@ pub struct SimulateArgs {
     /// input file), and every row time is a communication point. A column
     /// given replaces --voltage's pulses or --load-force; ambient_temperature
     /// at t = 0 is also the initial wire temperature. --stop-time defaults
-    /// to the last row's time (without --cycles).
+    /// to the last row's time (without --cycles). The states equal fmpy's
+    /// run of the file; a CSV row at t is after the inputs of t are set
+    /// (fmpy's before), so current and power (and stress under a load change)
+    /// lead fmpy's by a step where an input changes.
     #[arg(long, value_name = "FILE.csv")]
     pub input: Option<PathBuf>,
     /// Output (communication) step [s]; the switch times are always added.
