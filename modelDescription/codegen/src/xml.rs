@@ -234,13 +234,7 @@ fn model_variables(w: &mut W, spec: &Interface) -> io::Result<()> {
 }
 
 fn scalar_variable(w: &mut W, spec: &Interface, v: &Variable) -> io::Result<()> {
-    let mut attrs: Attrs = vec![
-        ("name", v.name.clone()),
-        ("valueReference", v.vr.to_string()),
-        ("description", v.description.clone()),
-        ("causality", v.causality.clone()),
-        ("variability", v.variability.clone()),
-    ];
+    let mut attrs = variable_attrs(v);
     if let Some(i) = &v.initial {
         attrs.push(("initial", i.clone()));
     }
@@ -248,30 +242,43 @@ fn scalar_variable(w: &mut W, spec: &Interface, v: &Variable) -> io::Result<()> 
     if let Some(t) = &v.declared_type {
         typed.push(("declaredType", t.clone()));
     }
-    if let Some(u) = &v.unit {
-        typed.push(("unit", u.clone()));
-    }
-    if let Some(d) = &v.display_unit {
-        typed.push(("displayUnit", d.clone()));
-    }
-    if let Some(lo) = v.min {
-        typed.push(("min", lo.to_string()));
-    }
-    if let Some(hi) = v.max {
-        typed.push(("max", hi.to_string()));
-    }
-    if let Some(s) = v.start_text() {
-        typed.push(("start", s));
-    }
-    if let Some(state) = &v.derivative {
-        typed.push(("derivative", spec.index_of(state).to_string()));
-    }
-    if let Some(n) = v.nominal {
-        typed.push(("nominal", format_real(n)));
-    }
+    let state = v
+        .derivative
+        .as_deref()
+        .map(|s| spec.index_of(s).to_string());
+    typed.extend(type_attrs(v, state));
     element(w, "ScalarVariable", &attrs, |w| {
         empty(w, &v.type_name, &typed)
     })
+}
+
+/// A variable's own attributes, in both versions.
+pub(crate) fn variable_attrs(v: &Variable) -> Attrs<'static> {
+    vec![
+        ("name", v.name.clone()),
+        ("valueReference", v.vr.to_string()),
+        ("description", v.description.clone()),
+        ("causality", v.causality.clone()),
+        ("variability", v.variability.clone()),
+    ]
+}
+
+/// Its type's attributes (2.0: on the type element, 3.0: on the
+/// variable); `derivative`: how this version refers to the state.
+pub(crate) fn type_attrs(v: &Variable, derivative: Option<String>) -> Attrs<'static> {
+    let optional = [
+        ("unit", v.unit.clone()),
+        ("displayUnit", v.display_unit.clone()),
+        ("min", v.min.map(|x| x.to_string())),
+        ("max", v.max.map(|x| x.to_string())),
+        ("start", v.start_text()),
+        ("derivative", derivative),
+        ("nominal", v.nominal.map(format_real)),
+    ];
+    optional
+        .into_iter()
+        .filter_map(|(k, x)| x.map(|x| (k, x)))
+        .collect()
 }
 
 fn model_structure(w: &mut W, spec: &Interface) -> io::Result<()> {

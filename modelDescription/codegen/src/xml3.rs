@@ -5,10 +5,10 @@
 //! ModelStructure; the event indicators as variables
 //! (`fmi3_event_indicator` in the TOML).
 
-use super::spec::{format_real, Interface, Variable};
+use super::spec::{Interface, Variable};
 use super::xml::{
     default_experiment, dependencies, document, element, empty, log_categories, root_attrs,
-    unit_definitions, Attrs, W,
+    type_attrs, unit_definitions, variable_attrs, Attrs, W,
 };
 use std::io;
 
@@ -114,27 +114,12 @@ fn model_variables(w: &mut W, spec: &Interface) -> io::Result<()> {
 
 /// One variable: FMI 3.0 puts the type's attributes on the variable.
 fn variable(w: &mut W, spec: &Interface, v: &Variable) -> io::Result<()> {
-    let mut attrs: Attrs = vec![
-        ("name", v.name.clone()),
-        ("valueReference", v.vr.to_string()),
-        ("description", v.description.clone()),
-        ("causality", v.causality.clone()),
-        ("variability", v.variability.clone()),
-    ];
-    let optional = [
-        ("initial", v.initial.clone()),
-        ("unit", v.unit.clone()),
-        ("displayUnit", v.display_unit.clone()),
-        ("min", v.min.map(|x| x.to_string())),
-        ("max", v.max.map(|x| x.to_string())),
-        ("start", v.start_text()),
-        (
-            "derivative",
-            v.derivative.as_deref().map(|s| vr_of(spec, s)),
-        ),
-        ("nominal", v.nominal.map(format_real)),
-    ];
-    attrs.extend(optional.into_iter().filter_map(|(k, x)| x.map(|x| (k, x))));
+    let mut attrs = variable_attrs(v);
+    if let Some(i) = &v.initial {
+        attrs.push(("initial", i.clone()));
+    }
+    let state = v.derivative.as_deref().map(|s| vr_of(spec, s));
+    attrs.extend(type_attrs(v, state));
     empty(w, type_element(&v.type_name)?, &attrs)
 }
 
