@@ -345,9 +345,12 @@ impl Interface {
                 self.model.event_indicators
             ));
         }
-        let (mut own_names, mut own_vrs) = (HashSet::new(), HashSet::new());
+        let (mut listed, mut own_vrs) = (HashSet::new(), HashSet::new());
         for e in &self.fmi3_event_indicators {
             let fail = |why: &str| format!("fmi3_event_indicator `{}`: {why}", e.name);
+            if !listed.insert(e.name.as_str()) {
+                return Err(fail("listed twice"));
+            }
             let Some(vr) = e.vr else {
                 let v = self.find(&e.name).ok_or_else(|| fail("no such variable"))?;
                 if v.type_name != "Real" || v.variability != "continuous" {
@@ -356,7 +359,7 @@ impl Interface {
                 continue;
             };
             check_name(&e.name).map_err(|why| fail(&why))?;
-            if names.contains(e.name.as_str()) || !own_names.insert(e.name.as_str()) {
+            if names.contains(e.name.as_str()) {
                 return Err(fail("name is that of another variable"));
             }
             if vrs.contains(&vr) || !own_vrs.insert(vr) {

@@ -98,7 +98,12 @@ fn model_variables(w: &mut W, spec: &Interface) -> io::Result<()> {
             let mut attrs: Attrs = vec![
                 ("name", e.name.clone()),
                 ("valueReference", vr.to_string()),
-                ("description", e.description.clone().unwrap_or_default()),
+                (
+                    "description",
+                    e.description
+                        .clone()
+                        .expect("validated: own indicators have one"),
+                ),
                 ("causality", "local".into()),
                 ("variability", "continuous".into()),
                 ("initial", "calculated".into()),
@@ -118,14 +123,14 @@ fn variable(w: &mut W, spec: &Interface, v: &Variable) -> io::Result<()> {
     if let Some(i) = &v.initial {
         attrs.push(("initial", i.clone()));
     }
-    let state = v.derivative.as_deref().map(|s| vr_of(spec, s));
+    let state = v.derivative.as_deref().map(|s| vr_of(spec, s).to_string());
     attrs.extend(type_attrs(v, state));
     empty(w, type_element(&v.type_name)?, &attrs)
 }
 
 /// The value reference of the variable named `name` (validated).
-fn vr_of(spec: &Interface, name: &str) -> String {
-    spec.find(name).expect("validated name").vr.to_string()
+fn vr_of(spec: &Interface, name: &str) -> u32 {
+    spec.find(name).expect("validated name").vr
 }
 
 fn model_structure(w: &mut W, spec: &Interface) -> io::Result<()> {
@@ -152,8 +157,7 @@ fn model_structure(w: &mut W, spec: &Interface) -> io::Result<()> {
             )?;
         }
         for e in &spec.fmi3_event_indicators {
-            let vr =
-                e.vr.unwrap_or_else(|| spec.find(&e.name).expect("validated name").vr);
+            let vr = e.vr.unwrap_or_else(|| vr_of(spec, &e.name));
             empty(
                 w,
                 "EventIndicator",
@@ -175,10 +179,7 @@ fn unknown(
 ) -> io::Result<()> {
     let mut attrs: Attrs = vec![("valueReference", vr.to_string())];
     if let Some(deps) = deps {
-        let vrs = deps
-            .iter()
-            .map(|d| u64::from(spec.find(d).expect("validated name").vr))
-            .collect();
+        let vrs = deps.iter().map(|d| u64::from(vr_of(spec, d))).collect();
         attrs.extend(dependencies(vrs));
     }
     empty(w, element_name, &attrs)

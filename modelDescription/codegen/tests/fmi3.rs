@@ -108,3 +108,64 @@ fn the_fmi3_entries_leave_the_fmi2_guid_and_description_alone() {
     let without = xml::model_description(&spec, &guid, "0.0.0", "2026-01-01T00:00:00Z").unwrap();
     assert_eq!(two, without);
 }
+
+/// The interface with its `fmi3_event_indicator` entries replaced by `entries`.
+fn with_indicators(entries: &str) -> Result<(), String> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(root.join(sma_codegen::SOURCE)).unwrap();
+    let cut = text
+        .find("[[fmi3_event_indicator]]")
+        .expect("the file has them");
+    let interface: spec::Interface = toml::from_str(&format!("{}{entries}", &text[..cut])).unwrap();
+    interface.validate()
+}
+
+#[test]
+fn bad_event_indicator_entries_fail_the_build_naming_the_rule() {
+    let entry =
+        |name: &str, extra: &str| format!("[[fmi3_event_indicator]]\nname = \"{name}\"\n{extra}\n");
+    let five = |last: String| {
+        let mut s: String = ["stress", "strain", "stroke", "wire_temperature"]
+            .iter()
+            .map(|n| entry(n, ""))
+            .collect();
+        s.push_str(&last);
+        s
+    };
+    assert_eq!(with_indicators(&five(entry("yield_margin", ""))), Ok(()));
+    let cases = [
+        (five(entry("stress", "")), "`stress`: listed twice"),
+        (
+            entry("stress", ""),
+            "1 fmi3_event_indicator entries for model.event_indicators = 5",
+        ),
+        (five(entry("no_such", "")), "`no_such`: no such variable"),
+        (
+            five(entry("branches", "")),
+            "`branches`: an event indicator must be a continuous Real",
+        ),
+        (
+            five(entry("power", "vr = 90\ndescription = \"d\"")),
+            "`power`: name is that of another variable",
+        ),
+        (
+            five(entry("margin", "vr = 10\ndescription = \"d\"")),
+            "`margin`: value reference is not unique",
+        ),
+        (
+            five(entry("margin", "vr = 90")),
+            "`margin`: an own variable needs a description",
+        ),
+        (
+            five(entry(
+                "margin",
+                "vr = 90\ndescription = \"d\"\nunit = \"furlong\"",
+            )),
+            "`margin`: unit is not defined",
+        ),
+    ];
+    for (entries, message) in cases {
+        let e = with_indicators(&entries).expect_err(message);
+        assert!(e.contains(message), "{e}");
+    }
+}
