@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The fingerprint of the Python requirements .venv was set up from
-# (scripts/setup.sh writes it, scripts/test.sh compares it).
+# The fingerprint of what .venv was set up from (scripts/setup.sh writes
+# it, scripts/test.sh compares it): python3's version and the Python
+# requirements, with every file they include with `-r`.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-cat tests/python/requirements.txt examples/hvac_damper/requirements.txt \
-    examples/sweep_dask/requirements.txt | sha256sum | cut -d' ' -f1
+cd "$(dirname "$0")/../tests/python"
+files=(requirements.txt)
+while read -r included; do files+=("$included"); done \
+    < <(sed -n 's/^-r[[:space:]]*//p' requirements.txt)
+{ python3 --version; cat "${files[@]}"; } | sha256sum | cut -d' ' -f1

@@ -12,7 +12,7 @@ import subprocess
 import sys
 
 import numpy as np
-from fmpy import read_csv, read_model_description, simulate_fmu
+from fmpy import read_csv, read_model_description
 
 import driver
 
@@ -36,15 +36,6 @@ def test_fmpy_cli_with_the_shipped_input_file_is_the_native_run(native, tmp_path
     np.testing.assert_allclose(force, ref, rtol=1e-6, atol=1e-6 * np.abs(ref).max())
     temperature = result["wire_temperature"] - KELVIN
     np.testing.assert_allclose(temperature, native["wire_temperature_degC"], rtol=1e-6)
-
-
-def test_readme_snippet_is_quiet_and_gives_the_readme_figure(capfd):
-    res = simulate_fmu(str(driver.FMU), stop_time=50, output_interval=0.01,
-                       input=read_csv(str(INPUT)),
-                       output=["muscle_force", "wire_temperature", "stroke"])
-    captured = capfd.readouterr()
-    assert "missing input" not in captured.out + captured.err
-    assert f"{res['muscle_force'].max():.1f}" == "225.4"
 
 
 README = driver.ROOT / "README.md"

@@ -19,56 +19,17 @@ use sma_actuator_tools::binary_check::{
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+
 const BIN: &str = env!("CARGO_BIN_EXE_sma-actuator");
 
-/// The cdylib of the root package: `SMA_ACTUATOR_LIBRARY` if set; else
-/// beside this test in target/<profile>/deps (cargo builds the
-/// dependency's cdylib there with the test), or in target/<profile>/ after
-/// a workspace build; else built now with `cargo build -p sma-actuator
-/// --lib` for this profile.
 fn cdylib() -> PathBuf {
-    const NAME: &str = "libsma_actuator.so";
-    if let Some(path) = std::env::var_os("SMA_ACTUATOR_LIBRARY") {
-        let path = PathBuf::from(path);
-        assert!(
-            path.exists(),
-            "SMA_ACTUATOR_LIBRARY={}: no such file",
-            path.display()
-        );
-        return path;
-    }
-    let exe = std::env::current_exe().expect("the test's path");
-    let deps = exe.parent().expect("target/<profile>/deps");
-    let profile_dir = deps.parent().expect("target/<profile>");
-    for dir in [deps, profile_dir] {
-        if dir.join(NAME).exists() {
-            return dir.join(NAME);
-        }
-    }
-    let target = profile_dir.parent().expect("target");
-    let profile = match profile_dir.file_name().and_then(|n| n.to_str()) {
-        Some("debug") => "dev",
-        Some(p) => p,
-        None => panic!("no profile folder above {}", exe.display()),
-    };
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(cargo)
-        .args(["build", "-p", "sma-actuator", "--lib", "--profile", profile])
-        .env("CARGO_TARGET_DIR", target)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
-        .status()
-        .expect("run cargo build");
-    assert!(status.success(), "cargo build -p sma-actuator --lib failed");
-    let built = profile_dir.join(NAME);
-    assert!(built.exists(), "{} not built", built.display());
-    built
+    common::cdylib()
 }
 
 /// The glibc of this machine: the ceiling of the native build.
 fn host_glibc() -> Version {
-    // SAFETY: returns a static NUL-terminated string.
-    let v = unsafe { std::ffi::CStr::from_ptr(libc::gnu_get_libc_version()) };
-    v.to_str().unwrap().parse().unwrap()
+    common::host_glibc().parse().unwrap()
 }
 
 fn native() -> Options {
@@ -81,12 +42,8 @@ fn linux64() -> binary_check::Platform {
     platform("linux64").unwrap()
 }
 
-/// A fresh folder for one test's files.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sma-check-binary-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("check-binary", name)
 }
 
 fn run(args: &[&str]) -> Output {

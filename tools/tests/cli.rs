@@ -3,6 +3,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+
 const BIN: &str = env!("CARGO_BIN_EXE_sma-actuator");
 
 /// From the workspace root, where the README runs it (`package` finds
@@ -19,12 +21,8 @@ fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-/// A fresh folder for one test's outputs.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sma-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("cli", name)
 }
 
 fn s(p: &Path) -> &str {
@@ -196,26 +194,7 @@ fn parameter_file_toml_is_read() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("no_such_parameter"));
 }
 
-/// The cdylib cargo built with this test: beside the test binary in
-/// target/<profile>/deps (a test build does not copy it up a folder).
-fn cdylib() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let so = exe.with_file_name("libsma_actuator.so");
-    assert!(so.exists(), "{} not built", so.display());
-    so
-}
-
-/// This machine's glibc (`getconf GNU_LIBC_VERSION`: "glibc 2.36"): the
-/// `--glibc-max` that `package` needs for the native cdylib, built against it.
-fn host_glibc() -> String {
-    let o = Command::new("getconf")
-        .arg("GNU_LIBC_VERSION")
-        .output()
-        .expect("run getconf");
-    let text = String::from_utf8_lossy(&o.stdout);
-    let version = text.split_whitespace().nth(1).expect("glibc X.Y");
-    version.to_string()
-}
+use common::{cdylib, host_glibc};
 
 #[test]
 fn package_then_simulate_through_the_fmu_equals_the_native_run() {

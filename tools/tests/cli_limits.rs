@@ -1,6 +1,7 @@
 //! `simulate --limit-action` and the validity limits as parameters: the
 //! CLI uses the FMU's guard (physics::limits) and names the limit.
 
+mod common;
 use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_sma-actuator");
@@ -18,10 +19,7 @@ fn run(dir: &std::path::Path, extra: &[&str]) -> Output {
 }
 
 fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("sma-limits-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("limits", name)
 }
 
 fn text(o: &Output) -> (String, String) {

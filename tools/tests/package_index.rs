@@ -7,38 +7,11 @@ use sma_actuator_tools::package;
 use std::path::PathBuf;
 use std::process::Command;
 
+mod common;
+
 const BIN: &str = env!("CARGO_BIN_EXE_sma-actuator");
 
-/// The native cdylib: beside the test binary in target/<profile>/deps (a
-/// test build puts it there), else where `cargo build -p sma-actuator`
-/// puts it, target/<profile>/.
-fn cdylib() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let deps = exe.with_file_name("libsma_actuator.so");
-    let profile = exe
-        .parent()
-        .and_then(|d| d.parent())
-        .map(|d| d.join("libsma_actuator.so"));
-    let so = [Some(deps), profile]
-        .into_iter()
-        .flatten()
-        .find(|p| p.exists());
-    so.expect("libsma_actuator.so built (cargo build -p sma-actuator)")
-}
-
-/// This machine's glibc (`getconf GNU_LIBC_VERSION`: "glibc 2.36"): the
-/// `--glibc-max` the native cdylib, built against it, needs.
-fn host_glibc() -> String {
-    let o = Command::new("getconf")
-        .arg("GNU_LIBC_VERSION")
-        .output()
-        .expect("run getconf");
-    let text = String::from_utf8_lossy(&o.stdout);
-    text.split_whitespace()
-        .nth(1)
-        .expect("glibc X.Y")
-        .to_string()
-}
+use common::{cdylib, host_glibc};
 
 /// Every version the text names right after `glibc ` (`glibc 2.34 or
 /// newer` gives `2.34`).
@@ -132,56 +105,34 @@ fn package_help_names_both_interfaces() {
 #[test]
 fn simulate_through_the_fmu_sets_every_integer_parameter() {
     let (dir, fmu, _) = packaged("sma-fmu-params");
-    let run = |name: &str, fmu_args: &[&str]| {
+    let pack = [
+        "--param",
+        "modules=4",
+        "--param",
+        "modules_in_series=2",
+        "--param",
+        "hierarchy_levels=2",
+        "--param",
+        "convection_model=2",
+    ];
+    let run = |name: &str, extra: &[&str]| {
         let csv = dir.join(format!("{name}.csv"));
         let o = Command::new(BIN)
-            .args([
-                "simulate",
-                "--stop-time",
-                "12",
-                "--output-step",
-                "0.1",
-                "--voltage",
-                "14",
-            ])
-            .args(["--param", "modules=4", "--param", "modules_in_series=2"])
-            .args([
-                "--param",
-                "hierarchy_levels=2",
-                "--param",
-                "convection_model=2",
-            ])
+            .args(["simulate", "--stop-time", "12", "--output-step", "0.1"])
+            .args(["--voltage", "14"])
             .args(["--csv", csv.to_str().unwrap()])
             .args(["--plot", dir.join(format!("{name}.png")).to_str().unwrap()])
-            .args(fmu_args)
+            .args(extra)
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         std::fs::read_to_string(csv).unwrap()
     };
-    let native = run("native", &[]);
-    let through = run("fmu", &["--fmu", fmu.to_str().unwrap()]);
-    assert_eq!(native, through);
-    // And the parameters changed the run: one module at 7 V, one level,
-    // the paper's h_T is another series.
-    let plain = Command::new(BIN)
-        .args([
-            "simulate",
-            "--stop-time",
-            "12",
-            "--output-step",
-            "0.1",
-            "--voltage",
-            "7",
-        ])
-        .args(["--csv", dir.join("plain.csv").to_str().unwrap()])
-        .args(["--plot", dir.join("plain.png").to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(plain.status.success());
-    assert_ne!(
-        std::fs::read_to_string(dir.join("plain.csv")).unwrap(),
-        native
-    );
+    let native = run("native", &pack);
+    let fmu_args = [&pack[..], &["--fmu", fmu.to_str().unwrap()]].concat();
+    assert_eq!(native, run("fmu", &fmu_args));
+    // And the parameters changed the run: the same voltage without them
+    // (one module, one level, the paper's h_T) is another series.
+    assert_ne!(run("plain", &[]), native);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -118,6 +118,19 @@ fn the_command_writes_every_sample_and_the_figures() {
     // finished outside the validity limits (not "failed").
     let failures = std::fs::read_to_string(dir.join("sweep_failures.txt")).unwrap();
     assert!(failures.starts_with("# samples that are not ok: failed (the run stopped) or finished outside the validity limits"));
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let status = header.iter().position(|c| *c == "status_code").unwrap();
+    let not_ok = csv
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(status) != Some("0"))
+        .count();
+    assert!(not_ok > 0, "the small sweep has samples outside the limits");
+    assert_eq!(
+        failures.lines().skip(1).count(),
+        not_ok,
+        "one line per sample not ok"
+    );
     for line in failures.lines().skip(1) {
         let honest = line.contains(": finished outside the validity limits: ")
             || line.contains(": failed: ");

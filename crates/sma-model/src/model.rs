@@ -67,6 +67,36 @@ pub struct Inputs {
     pub air_velocity: f64,
 }
 
+impl Inputs {
+    /// The inputs' FMI names, in the order of [`Inputs::values`].
+    pub const NAMES: [&'static str; 4] = [
+        "voltage",
+        "ambient_temperature",
+        "load_force",
+        "air_velocity",
+    ];
+
+    /// The values in the order of [`Inputs::NAMES`].
+    pub fn values(&self) -> [f64; 4] {
+        [
+            self.voltage,
+            self.ambient_temperature,
+            self.load_force,
+            self.air_velocity,
+        ]
+    }
+
+    /// From values in the order of [`Inputs::NAMES`].
+    pub fn from_values([voltage, ambient_temperature, load_force, air_velocity]: [f64; 4]) -> Self {
+        Self {
+            voltage,
+            ambient_temperature,
+            load_force,
+            air_velocity,
+        }
+    }
+}
+
 /// Inputs as first-order polynomials in time from `t_ref` (FMI input derivatives).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct InputTrack {

@@ -3,7 +3,6 @@
 //! dlopen it, instantiate with the archive's GUID, set parameters, initialize,
 //! then fmi2SetReal / fmi2DoStep / fmi2GetReal at each communication point.
 
-use crate::inputs;
 use crate::plant::{Plant, Res};
 use fmi2_importer::{self as importer, Instance, Options, Status};
 use sma_actuator::fmi2::variables::VARIABLES;
@@ -48,7 +47,7 @@ impl Drop for TempDir {
 pub struct Fmu {
     instance: Instance<'static>,
     time: f64,
-    input_vrs: [u32; 4],
+    input_vrs: Vec<u32>,
     output_vrs: Vec<u32>,
     source: PathBuf,
     _dir: TempDir,
@@ -77,12 +76,7 @@ impl Fmu {
         let mut plant = Self {
             instance,
             time: 0.0,
-            input_vrs: [
-                vr(inputs::NAMES[0])?,
-                vr(inputs::NAMES[1])?,
-                vr(inputs::NAMES[2])?,
-                vr(inputs::NAMES[3])?,
-            ],
+            input_vrs: Inputs::NAMES.iter().map(|n| vr(n)).collect::<Res<_>>()?,
             output_vrs: Outputs::NAMES.iter().map(|n| vr(n)).collect::<Res<_>>()?,
             source: fmu.to_path_buf(),
             _dir: dir,
@@ -170,13 +164,7 @@ fn check_guid(fmu: &Path) -> Res<()> {
 
 impl Plant for Fmu {
     fn set_inputs(&mut self, i: Inputs) -> Res<()> {
-        let values = [
-            i.voltage,
-            i.ambient_temperature,
-            i.load_force,
-            i.air_velocity,
-        ];
-        let status = self.instance.set_real(&self.input_vrs, &values);
+        let status = self.instance.set_real(&self.input_vrs, &i.values());
         self.check(status, "fmi2SetReal(the inputs)")
     }
 
@@ -203,5 +191,20 @@ impl Plant for Fmu {
             "FMU {} (fmi2DoStep at every communication point)",
             self.source.display()
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_models_inputs_are_the_fmus_inputs_in_order() {
+        let fmu: Vec<&str> = VARIABLES
+            .iter()
+            .filter(|v| v.causality == "input")
+            .map(|v| v.name)
+            .collect();
+        assert_eq!(fmu, Inputs::NAMES);
     }
 }

@@ -7,43 +7,12 @@ use sma_model::protocol::Protocol;
 use sma_model::Inputs;
 use std::path::Path;
 
-/// The FMU's inputs an input file may give, in the order of [`Inputs`].
-pub const NAMES: [&str; 4] = [
-    "voltage",
-    "ambient_temperature",
-    "load_force",
-    "air_velocity",
-];
-
-/// One input's rows: times non-decreasing, a time at most twice (a jump).
-#[derive(Clone, Debug, PartialEq)]
-struct Column {
-    times: Vec<f64>,
-    values: Vec<f64>,
-}
-
-impl Column {
-    /// The value applied from `t` on: linear between rows, after a jump at
-    /// `t` the later row's, held before the first and after the last row.
-    fn at(&self, t: f64) -> f64 {
-        let after = self.times.partition_point(|&ti| ti <= t);
-        if after == 0 {
-            return self.values[0];
-        }
-        if after == self.times.len() {
-            return self.values[after - 1];
-        }
-        let (t0, t1) = (self.times[after - 1], self.times[after]);
-        let (v0, v1) = (self.values[after - 1], self.values[after]);
-        v0 + (v1 - v0) * (t - t0) / (t1 - t0)
-    }
-}
-
-/// An input file: the columns it gives (by [`NAMES`] index) and its row times.
+/// An input file: its row times (non-decreasing, a time at most twice: a
+/// jump) and the columns it gives, in the order of [`Inputs::NAMES`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct InputFile {
-    columns: [Option<Column>; 4],
     times: Vec<f64>,
+    columns: [Option<Vec<f64>>; 4],
 }
 
 impl InputFile {
@@ -80,20 +49,16 @@ impl InputFile {
         if rows.is_empty() {
             return Err("the file has a header but no rows: give at least one row".into());
         }
-        let mut columns: [Option<Column>; 4] = Default::default();
-        for (col, slot) in slots.iter().enumerate().skip(1) {
-            let values = rows.iter().map(|r| r[col]).collect();
-            columns[slot.expect("every column but time is an input")] = Some(Column {
-                times: times.clone(),
-                values,
-            });
+        let mut columns: [Option<Vec<f64>>; 4] = Default::default();
+        for (col, &slot) in slots.iter().enumerate() {
+            columns[slot] = Some(rows.iter().map(|r| r[col + 1]).collect());
         }
-        Ok(Self { columns, times })
+        Ok(Self { times, columns })
     }
 
-    /// Whether the file gives this input (a [`NAMES`] entry).
+    /// Whether the file gives this input (one of [`Inputs::NAMES`]).
     pub fn gives(&self, name: &str) -> bool {
-        NAMES
+        Inputs::NAMES
             .iter()
             .position(|n| *n == name)
             .is_some_and(|i| self.columns[i].is_some())
@@ -103,33 +68,63 @@ impl InputFile {
     pub fn last_time(&self) -> f64 {
         *self.times.last().expect("parse keeps at least one row")
     }
+
+    /// Input `slot`'s value applied from `t` on: linear between rows, after
+    /// a jump at `t` the later row's, held before the first and after the
+    /// last row; `None` if the file does not give it.
+    fn value_at(&self, slot: usize, t: f64) -> Option<f64> {
+        let values = self.columns[slot].as_ref()?;
+        let after = self.times.partition_point(|&ti| ti <= t);
+        if after == 0 {
+            return Some(values[0]);
+        }
+        if after == self.times.len() {
+            return Some(values[after - 1]);
+        }
+        let (t0, t1) = (self.times[after - 1], self.times[after]);
+        let (v0, v1) = (values[after - 1], values[after]);
+        // Exact on a flat segment (fmpy's weights w0 v0 + (1 - w0) v1 are
+        // not: 7 V may come out as 6.999999999999999 V), so the paper's
+        // file is the pulsed protocol bit for bit.
+        Some(v0 + (v1 - v0) * (t - t0) / (t1 - t0))
+    }
+
+    /// The times of the jumps (a time given twice), as fmpy finds its
+    /// input events.
+    fn jump_times(&self) -> impl Iterator<Item = f64> + '_ {
+        self.times.windows(2).filter(|w| w[0] == w[1]).map(|w| w[0])
+    }
 }
 
-/// Each header name's slot in [`NAMES`]; the first must be `time`.
-fn header_slots(names: &[&str]) -> Result<Vec<Option<usize>>, String> {
+/// The slot in [`Inputs::NAMES`] of each column after `time`, which must
+/// come first.
+fn header_slots(names: &[&str]) -> Result<Vec<usize>, String> {
     if names.first() != Some(&"time") {
         return Err(format!(
             "the first column must be `time`, not `{}`",
             names.first().unwrap_or(&"")
         ));
     }
-    let mut slots = vec![None];
+    let mut slots = Vec::new();
     for name in &names[1..] {
-        let slot = NAMES.iter().position(|n| n == name).ok_or_else(|| {
-            format!(
-                "column `{name}` is not an input of the FMU; the inputs are {}",
-                NAMES.join(", ")
-            )
-        })?;
-        if slots.contains(&Some(slot)) {
+        let slot = Inputs::NAMES
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| {
+                format!(
+                    "column `{name}` is not an input of the FMU; the inputs are {}",
+                    Inputs::NAMES.join(", ")
+                )
+            })?;
+        if slots.contains(&slot) {
             return Err(format!("column `{name}` appears twice"));
         }
-        slots.push(Some(slot));
+        slots.push(slot);
     }
-    if slots.len() == 1 {
+    if slots.is_empty() {
         return Err(format!(
             "no input column besides `time`; give one of {}",
-            NAMES.join(", ")
+            Inputs::NAMES.join(", ")
         ));
     }
     Ok(slots)
@@ -190,12 +185,7 @@ impl Schedule {
     /// a step at its value at the step's start, as fmpy's Co-Simulation
     /// loop applies an input file (without input derivatives).
     pub fn at(&self, t: f64) -> Inputs {
-        let from_file = |i: usize| {
-            self.file
-                .as_ref()
-                .and_then(|f| f.columns[i].as_ref())
-                .map(|c| c.at(t))
-        };
+        let from_file = |slot: usize| self.file.as_ref().and_then(|f| f.value_at(slot, t));
         Inputs {
             voltage: from_file(0).unwrap_or_else(|| self.protocol.voltage_at(t)),
             ambient_temperature: from_file(1).unwrap_or(self.ambient_temperature),
@@ -205,8 +195,9 @@ impl Schedule {
     }
 
     /// The communication points: the protocol's grid (its switch times only
-    /// when its pulses are the voltage) and every row time of the file
-    /// within the run, sorted, without duplicates.
+    /// when its pulses are the voltage) and the file's jump times within
+    /// the run, sorted, without duplicates: where fmpy's Co-Simulation
+    /// stops too.
     pub fn grid(&self) -> Vec<f64> {
         let Some(file) = &self.file else {
             return self.protocol.grid();
@@ -217,7 +208,7 @@ impl Schedule {
         }
         let stop = protocol.stop_time;
         let mut grid = protocol.grid();
-        grid.extend(file.times.iter().copied().filter(|&t| t > 0.0 && t < stop));
+        grid.extend(file.jump_times().filter(|&t| t > 0.0 && t < stop));
         grid.sort_by(f64::total_cmp);
         grid.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * stop.max(1.0));
         grid
@@ -243,10 +234,12 @@ mod tests {
     #[test]
     fn rows_are_linear_between_jump_at_a_repeated_time_and_held_outside() {
         let f = InputFile::parse("time,load_force\n1,0\n3,20\n3,-5\n5,-5\n").unwrap();
-        let c = f.columns[2].as_ref().unwrap();
-        assert_eq!((c.at(0.0), c.at(1.0), c.at(2.0)), (0.0, 0.0, 10.0));
-        assert_eq!((c.at(3.0), c.at(4.0), c.at(9.0)), (-5.0, -5.0, -5.0));
+        let at = |t| f.value_at(2, t).unwrap();
+        assert_eq!((at(0.0), at(1.0), at(2.0)), (0.0, 0.0, 10.0));
+        assert_eq!((at(3.0), at(4.0), at(9.0)), (-5.0, -5.0, -5.0));
         assert!(f.gives("load_force") && !f.gives("voltage"));
+        assert_eq!(f.value_at(0, 2.0), None);
+        assert_eq!(f.jump_times().collect::<Vec<_>>(), [3.0]);
     }
 
     #[test]

@@ -23,13 +23,17 @@ pub trait Plant {
     fn describe(&self) -> String;
 }
 
-/// Runs the schedule: at every grid point (t = 0, each switch time and
-/// each input-file row included) set the inputs the schedule applies from
+/// Runs the schedule on its `grid` ([`Schedule::grid`]): at every point
+/// (t = 0, each switch time and each input-file jump included) set the inputs the schedule applies from
 /// there on, record the outputs, then advance to the next point. Each jump
 /// falls exactly on a communication point. Every sample passes `guard`
 /// (the validity limits); a sample it refuses ends the run before it.
-pub fn run(plant: &mut dyn Plant, schedule: &Schedule, guard: &mut Guard) -> Res<Vec<Sample>> {
-    let grid = schedule.grid();
+pub fn run(
+    plant: &mut dyn Plant,
+    schedule: &Schedule,
+    grid: &[f64],
+    guard: &mut Guard,
+) -> Res<Vec<Sample>> {
     let mut samples = Vec::with_capacity(grid.len());
     for (i, &t) in grid.iter().enumerate() {
         if i > 0 {

@@ -53,12 +53,12 @@ pub struct SimulateArgs {
     /// of voltage [V], ambient_temperature [K], load_force [N], air_velocity
     /// [m/s]; linear between rows, a repeated time is a jump, the first and
     /// last rows held outside. Each input is held over a communication step
-    /// at its value at the step's start (as fmpy's Co-Simulation applies an
-    /// input file), and every row time is a communication point. A column
+    /// at its value at the step's start, and every jump is a communication
+    /// point (as fmpy's Co-Simulation applies an input file). A column
     /// given replaces --voltage's pulses or --load-force; ambient_temperature
     /// at t = 0 is also the initial wire temperature. --stop-time defaults
     /// to the last row's time (without --cycles). The states equal fmpy's
-    /// run of the file; a CSV row at t is after the inputs of t are set
+    /// run of the file (to the last bits of the interpolated inputs); a CSV row at t is after the inputs of t are set
     /// (fmpy's before), so current and power (and stress under a load change)
     /// lead fmpy's by a step where an input changes.
     #[arg(long, value_name = "FILE.csv")]
@@ -224,7 +224,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
     };
     // The ambient at t = 0 is the initial wire temperature (as in the FMU).
     set.params.ambient_temperature = schedule.at(0.0).ambient_temperature;
-    let first = run_once(args, &schedule, set.params)?;
+    let grid = schedule.grid();
+    let first = run_once(args, (&schedule, &grid), set.params)?;
     print_operating_point(&first.samples);
     let mut runs = vec![first];
     if args.compare_laws {
@@ -234,9 +235,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
             ConstitutiveLaw::PaperRate => ConstitutiveLaw::Integrated,
         }
         .code();
-        runs.push(run_once(args, &schedule, other)?);
+        runs.push(run_once(args, (&schedule, &grid), other)?);
     }
-    print_table(&schedule, &runs);
+    print_table(&schedule, &grid, &runs);
     let first = &runs[0];
     write_csv(&args.csv, &first.samples)?;
     write_plot(
@@ -257,7 +258,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), Box<dyn Error>> {
 /// Runs the protocol once, natively or through the .fmu, and says how.
 fn run_once(
     args: &SimulateArgs,
-    schedule: &Schedule,
+    (schedule, grid): (&Schedule, &[f64]),
     params: Parameters,
 ) -> Result<Run, Box<dyn Error>> {
     let mut plant: Box<dyn Plant> = match &args.fmu {
@@ -274,7 +275,7 @@ fn run_once(
     };
     let started = std::time::Instant::now();
     let mut guard = Guard::new(params, args.limit_action);
-    let samples = plant::run(plant.as_mut(), schedule, &mut guard)?;
+    let samples = plant::run(plant.as_mut(), schedule, grid, &mut guard)?;
     let law = params.law();
     println!(
         "run ({} constitutive law): {}; {} communication points, {:.3} s wall time",
@@ -311,7 +312,7 @@ fn print_operating_point(samples: &[Sample]) {
     );
 }
 
-fn print_table(schedule: &Schedule, runs: &[Run]) {
+fn print_table(schedule: &Schedule, grid: &[f64], runs: &[Run]) {
     let protocol = &schedule.protocol;
     let summaries: Vec<Summary> = runs
         .iter()
@@ -326,7 +327,7 @@ fn print_table(schedule: &Schedule, runs: &[Run]) {
         .iter()
         .map(|r| format!("model ({})", r.law.name()))
         .collect();
-    let protocol_alone = schedule.is_protocol_alone(&schedule.grid());
+    let protocol_alone = schedule.is_protocol_alone(grid);
     let paper = table::is_paper_protocol(protocol) && protocol_alone;
     println!();
     print!("{}", table::render(&names, &table::rows(&cycles, paper)));
