@@ -12,7 +12,7 @@ use radau5::SolverConfig;
 use serde::{Deserialize, Serialize};
 use sma_model::actuator::exchange::{INDICATORS, STATES as NX};
 use sma_model::limits::{self, Limit, LimitSet};
-use sma_model::wire::Wire;
+use sma_model::wire::{joule_power, Wire};
 use sma_model::{Actuator, Branch, EnergyBalance, Inputs, Outputs, Parameters};
 use std::borrow::Cow;
 use std::cmp::Ordering;
@@ -156,16 +156,19 @@ impl Simulation {
                 "tolerance must be a finite number, got {tol}"
             )));
         }
-        let (lo, hi) = TOLERANCE_RANGE;
-        let clamped = tolerance.map(|t| t.clamp(lo, hi));
-        let warning = match (tolerance, clamped) {
-            (Some(t), Some(c)) if t != c => Some(format!(
-                "tolerance {t:e} is outside the integrator's range [{lo:e}, {hi:e}]; it runs at {c:e}"
-            )),
-            _ => None,
-        };
-        if let (Some(tol), false) = (clamped, self.settings.tolerance_set) {
-            self.settings.relative_tolerance = tol;
+        // A relative_tolerance set by the importer wins over this one, which
+        // is then neither used nor warned about.
+        let mut warning = None;
+        if let (Some(t), false) = (tolerance, self.settings.tolerance_set) {
+            let (lo, hi) = TOLERANCE_RANGE;
+            let clamped = t.clamp(lo, hi);
+            if clamped != t {
+                warning = Some(format!(
+                    "tolerance {t:e} is outside the integrator's range [{lo:e}, {hi:e}]; it runs \
+                     at {clamped:e}"
+                ));
+            }
+            self.settings.relative_tolerance = clamped;
         }
         self.start_time = start;
         self.time = start;
@@ -702,8 +705,8 @@ impl Simulation {
         }
         let p = &self.settings.params;
         let wire = Wire::new(p);
-        let cold = v * v / wire.resistance(1.0);
-        let hot = v * v / wire.resistance(0.0);
+        let cold = joule_power(v, wire.resistance(1.0));
+        let hot = joule_power(v, wire.resistance(0.0));
         let steady = wire.steady_temperature(hot, &self.inputs);
         Some(format!(
             "{} is above max_voltage = {max} V, the limit of the model's validity: \

@@ -358,6 +358,13 @@ fn setup_experiment_arguments() {
     );
     assert_eq!(i.enter_initialization_mode(), Status::Ok);
     assert_eq!(i.get_real(&[vr::RELATIVE_TOLERANCE]).unwrap(), vec![1e-3]);
+    // A relative_tolerance the importer set wins: the master's is not used,
+    // so there is nothing to warn about.
+    let mut i = instance("setup");
+    assert_eq!(i.set_real(&[vr::RELATIVE_TOLERANCE], &[1e-6]), Status::Ok);
+    assert_eq!(i.setup_experiment(Some(0.5), 0.0, None), Status::Ok);
+    assert_eq!(i.enter_initialization_mode(), Status::Ok);
+    assert_eq!(i.get_real(&[vr::RELATIVE_TOLERANCE]).unwrap(), vec![1e-6]);
     let mut i = instance("setup");
     assert_eq!(i.setup_experiment(Some(0.0), 0.0, None), Status::Warning);
     assert_eq!(i.enter_initialization_mode(), Status::Ok);

@@ -386,6 +386,8 @@ impl Actuator {
         let r_dot = self.model.wire.resistance_slope() * p.xi_dot;
         let v_dot = self.model.inputs.rate.voltage;
         let r = p.resistance;
+        let current = v_dot / r - u.voltage * r_dot / (r * r);
+        let power = 2.0 * u.voltage * v_dot / r - u.voltage * u.voltage * r_dot / (r * r);
         OutputRates {
             muscle_force: df_ds * p.sigma_dot + df_dx * p.stroke_dot,
             stroke: p.stroke_dot,
@@ -393,13 +395,12 @@ impl Actuator {
             stress: p.sigma_dot,
             strain: p.strain_dot,
             martensite_fraction: p.xi_dot,
-            current: v_dot / r - u.voltage * r_dot / (r * r),
-            power: 2.0 * u.voltage * v_dot / r - u.voltage * u.voltage * r_dot / (r * r),
+            current,
+            power,
             resistance: r_dot,
             yield_margin: -p.sigma_dot,
-            module_current: (v_dot / r - u.voltage * r_dot / (r * r)) * self.current_share(),
-            module_power: (2.0 * u.voltage * v_dot / r - u.voltage * u.voltage * r_dot / (r * r))
-                / self.params.module_count(),
+            module_current: current * self.current_share(),
+            module_power: power / self.params.module_count(),
         }
     }
 
@@ -414,14 +415,15 @@ impl Actuator {
         let c = &p.closure;
         let v = p.inputs.voltage;
         let r = p.resistance;
+        let power_by_voltage = 2.0 * v / r;
         let d_sigma = -e * c.d_strain_d_load / (1.0 + e * c.d_strain_d_stress);
         let d_stroke = c.d_stroke[0] * d_sigma + c.d_stroke[2];
         let (df_ds, df_dx) = self.model.geometry.muscle_force_slopes();
         InputSensitivities {
             current_by_voltage: 1.0 / r,
-            power_by_voltage: 2.0 * v / r,
+            power_by_voltage,
             module_current_by_voltage: self.current_share() / r,
-            module_power_by_voltage: 2.0 * v / r / self.params.module_count(),
+            module_power_by_voltage: power_by_voltage / self.params.module_count(),
             stress_by_load: d_sigma,
             strain_by_load: c.d_strain_d_stress * d_sigma + c.d_strain_d_load,
             stroke_by_load: d_stroke,
@@ -469,6 +471,7 @@ impl Actuator {
     fn outputs_of(&self, p: &Point) -> Outputs {
         let sigma = self.state[slot::STRESS] * STRESS_SCALE;
         let [a_s, a_f, m_s, m_f] = self.model.transformation.modified_temperatures(sigma);
+        let current = p.inputs.voltage / p.resistance;
         Outputs {
             muscle_force: self.model.geometry.muscle_force(sigma, p.closure.stroke),
             stroke: p.closure.stroke,
@@ -476,7 +479,7 @@ impl Actuator {
             stress: sigma,
             strain: p.closure.strain,
             martensite_fraction: p.fraction.xi,
-            current: p.inputs.voltage / p.resistance,
+            current,
             power: p.power,
             resistance: p.resistance,
             youngs_modulus: p.modulus,
@@ -485,7 +488,7 @@ impl Actuator {
             martensite_start_effective: m_s,
             martensite_finish_effective: m_f,
             yield_margin: self.params.yield_stress - sigma,
-            module_current: p.inputs.voltage / p.resistance * self.current_share(),
+            module_current: current * self.current_share(),
             module_power: p.power / self.params.module_count(),
         }
     }

@@ -1,7 +1,7 @@
 //! Convection from a thin horizontal wire to still or moving air: the
 //! correlations a velocity-dependent heat transfer coefficient h replaces the
-//! paper's fixed h_T of eq (6) with. Pure physics, SI units, no allocation;
-//! not yet used by the heat balance.
+//! paper's fixed h_T of eq (6) with (`convection_model = 2`, through
+//! [`crate::wire::CrossFlow`]). Pure physics, SI units, no allocation.
 //!
 //! * Air: dry air at 1 atm at the film temperature T_f = (T_w + T∞)/2
 //!   ([`AirProperties`]): Sutherland's law for μ and k, a published quadratic
@@ -13,10 +13,11 @@
 //! * Both at once: Churchill's superposition Nu⁴ = Nu_F⁴ + Nu_N⁴
 //!   ([`mixed_nusselt`]), so that 0 m/s is natural convection exactly and a
 //!   fast stream is forced convection.
-//! * [`coefficient`] h = Nu k / D: what eq (6) will call.
+//! * [`coefficient`] h = Nu k / D: what eq (6) calls.
 //!
-//! Not applied by default: the yaw of a wire inclined to the stream
-//! ([`yawed_cross_velocity`]) and radiation ([`radiation_coefficient`]).
+//! Off unless their parameters say otherwise: the yaw of a wire inclined to
+//! the stream ([`yawed_cross_velocity`], `flow_yaw_angle`) and radiation
+//! ([`radiation_coefficient`], `emissivity`).
 //!
 //! The correlations claim about ±20 % against measurements (Incropera et
 //! al., Fundamentals of Heat and Mass Transfer, 6th ed., §7.4 and §9.6); the
@@ -330,9 +331,15 @@ fn in_domain(diameter: f64, wire: f64, ambient: f64, velocity: f64) -> bool {
 /// found k ≈ 0.2 for hot wires with length/diameter ≈ 200, falling as the
 /// wire gets longer.
 pub fn yawed_cross_velocity(speed: f64, yaw_angle: f64, axial_cooling_ratio: f64) -> f64 {
+    speed.abs() * yaw_factor(yaw_angle, axial_cooling_ratio)
+}
+
+/// √(cos² ψ + k² sin² ψ): [`yawed_cross_velocity`] per unit speed, a
+/// constant of a wire's arrangement (exactly 1 at ψ = 0).
+pub fn yaw_factor(yaw_angle: f64, axial_cooling_ratio: f64) -> f64 {
     let normal = libm::cos(yaw_angle);
     let axial = axial_cooling_ratio * libm::sin(yaw_angle);
-    speed.abs() * (normal * normal + axial * axial).sqrt()
+    (normal * normal + axial * axial).sqrt()
 }
 
 /// Linearized radiation coefficient h_r = ε σ (T_w² + T_s²)(T_w + T_s)

@@ -128,6 +128,8 @@ pub struct Point {
     pub modulus: f64,
     pub resistance: f64,
     pub power: f64,
+    /// Heat lost to the air (W), the loss of eq (6).
+    pub convective_loss: f64,
     /// Ṫ (K/s).
     pub t_dot: f64,
     /// σ̇ (Pa/s).
@@ -212,8 +214,10 @@ impl Model {
         let closure = self.geometry.close(sigma, modulus, u.load_force)?;
         let resistance = self.wire.resistance(xi);
         let power = joule_power(u.voltage, resistance);
+        let convective_loss = self.wire.convective_loss(temp, &u);
+        let heat = power - convective_loss;
         let (t_dot, sigma_dot) =
-            self.solve_rates(&fraction, &closure, modulus, power, (temp, sigma), &u);
+            self.solve_rates(&fraction, &closure, modulus, heat, (temp, sigma));
         let xi_dot = fraction.eta_t * t_dot + fraction.eta_sigma * sigma_dot;
         let e_dot = self.law.modulus_slope() * xi_dot;
         let f_dot = self.inputs.rate.load_force;
@@ -229,6 +233,7 @@ impl Model {
             modulus,
             resistance,
             power,
+            convective_loss,
             t_dot,
             sigma_dot,
             xi_dot,
@@ -244,7 +249,8 @@ impl Model {
     }
 
     /// Solves heat balance (6) and the closed constitutive law (2) together
-    /// for (Ṫ, σ̇), with ξ̇ = η_T Ṫ + η_σ σ̇ (eq 5):
+    /// for (Ṫ, σ̇), with ξ̇ = η_T Ṫ + η_σ σ̇ (eq 5); `heat` is the right-hand
+    /// side of (6), V²/R − h_T A_c (T − T∞):
     ///   (m c_p − m ΔH η_T) Ṫ − m ΔH η_σ σ̇ = V²/R − h_T A_c (T − T∞)
     ///   (E k η_T − θ_T) Ṫ + (1 + E ∂ε/∂σ + E k η_σ) σ̇ = −E ∂ε/∂F_L Ḟ_L
     /// where k is the law's coefficient of ξ̇ ([`Constitutive::xi_coefficient`]).
@@ -253,9 +259,8 @@ impl Model {
         fr: &Fraction,
         cl: &Closure,
         modulus: f64,
-        power: f64,
+        heat: f64,
         (temp, sigma): (f64, f64),
-        u: &Inputs,
     ) -> (f64, f64) {
         let latent = self.wire.latent;
         // k only multiplies η_T and η_σ, both 0 off a transformation (most
@@ -272,7 +277,7 @@ impl Model {
         let a12 = -latent * fr.eta_sigma;
         let a21 = modulus * k * fr.eta_t - self.law.theta;
         let a22 = 1.0 + modulus * cl.d_strain_d_stress + modulus * k * fr.eta_sigma;
-        let b1 = power - self.wire.convective_loss(temp, u);
+        let b1 = heat;
         let b2 = -modulus * cl.d_strain_d_load * self.inputs.rate.load_force;
         let det = a11 * a22 - a12 * a21;
         ((b1 * a22 - a12 * b2) / det, (a11 * b2 - a21 * b1) / det)
@@ -345,12 +350,12 @@ impl Model {
     }
 
     /// The state's rates at a point of (t, y).
-    fn rates(&self, p: &Point, y: &State) -> State {
+    fn rates(&self, p: &Point) -> State {
         state(
             p.t_dot,
             p.sigma_dot / STRESS_SCALE,
             p.power,
-            self.wire.convective_loss(y[slot::TEMPERATURE], &p.inputs),
+            p.convective_loss,
         )
     }
 }
@@ -364,7 +369,7 @@ fn store(s: [f64; 2], g: &mut [f64; MAX_EVENTS]) {
 impl OdeSystem<4> for Model {
     fn rhs(&self, t: f64, y: &State) -> State {
         match self.point(t, y) {
-            Ok(p) => self.rates(&p, y),
+            Ok(p) => self.rates(&p),
             Err(NoEquilibrium) => State::repeat(f64::NAN),
         }
     }
@@ -374,7 +379,7 @@ impl OdeSystem<4> for Model {
         match self.point(t, y) {
             Ok(p) => {
                 store(self.switching(&p, y), g);
-                self.rates(&p, y)
+                self.rates(&p)
             }
             Err(NoEquilibrium) => {
                 store([f64::NAN; 2], g);

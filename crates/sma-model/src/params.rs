@@ -162,22 +162,6 @@ impl ConvectionModel {
             _ => None,
         }
     }
-
-    /// The model's FMI code (the value of `convection_model`).
-    pub fn code(self) -> u32 {
-        match self {
-            Self::FixedCoefficient => 1,
-            Self::CrossFlow => 2,
-        }
-    }
-
-    /// The model's name as users write it (`fixed_coefficient`, `cross_flow`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::FixedCoefficient => "fixed_coefficient",
-            Self::CrossFlow => "cross_flow",
-        }
-    }
 }
 
 /// Most hierarchy levels the model supports.

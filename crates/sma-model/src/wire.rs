@@ -34,10 +34,11 @@ impl Wire {
         let m = p.module_count();
         let mass = m * p.wire_mass();
         let pack = p.pack_resistance_factor();
+        let surface = m * p.wire_surface();
         Self {
             heat_capacity: mass * p.specific_heat,
-            conductance: p.convection_coefficient * (m * p.wire_surface()),
-            cooling: Cooling::new(p),
+            conductance: p.convection_coefficient * surface,
+            cooling: Cooling::new(p, surface),
             latent: mass * p.latent_heat,
             resistance_martensite: l_over_a * p.martensite_resistivity * pack,
             resistance_austenite: l_over_a * p.austenite_resistivity * pack,
@@ -59,11 +60,7 @@ impl Wire {
     /// cross-flow.
     #[inline]
     pub fn convective_loss(&self, t: f64, inputs: &Inputs) -> f64 {
-        let ambient = inputs.ambient_temperature;
-        match &self.cooling {
-            Cooling::Fixed => self.conductance * (t - ambient),
-            Cooling::CrossFlow(c) => c.conductance(t, inputs) * (t - ambient),
-        }
+        self.conductance_at(t, inputs) * (t - inputs.ambient_temperature)
     }
 
     /// The wire temperature (K) at which the air takes `power` (W) away:
@@ -99,13 +96,14 @@ pub enum Cooling {
 }
 
 impl Cooling {
-    fn new(p: &Parameters) -> Self {
+    /// `surface`: A_c of the pack's wire (m²).
+    fn new(p: &Parameters, surface: f64) -> Self {
         match p.convection() {
             ConvectionModel::FixedCoefficient => Self::Fixed,
             ConvectionModel::CrossFlow => Self::CrossFlow(CrossFlow {
                 diameter: p.wire_diameter,
-                surface: p.module_count() * p.wire_surface(),
-                yaw_angle: p.flow_yaw_angle,
+                surface,
+                yaw_factor: convection::yaw_factor(p.flow_yaw_angle, AXIAL_COOLING_RATIO),
                 shielding_factor: p.shielding_factor,
                 emissivity: p.emissivity,
             }),
@@ -120,8 +118,9 @@ pub struct CrossFlow {
     pub diameter: f64,
     /// A_c = π d L of the pack's wire (m²).
     pub surface: f64,
-    /// Angle of the stream to the wire's normal plane (rad), 0 = across.
-    pub yaw_angle: f64,
+    /// The effective share of the stream's speed for a wire at
+    /// `flow_yaw_angle` ([`convection::yaw_factor`]); 1 straight across.
+    pub yaw_factor: f64,
     /// The fraction of `air_velocity` that reaches the wires.
     pub shielding_factor: f64,
     /// ε of the radiation to surroundings at T∞; 0 = none.
@@ -137,12 +136,7 @@ impl CrossFlow {
     #[inline]
     pub fn conductance(&self, t: f64, inputs: &Inputs) -> f64 {
         let ambient = inputs.ambient_temperature;
-        let stream = self.shielding_factor * inputs.air_velocity;
-        let velocity = if self.yaw_angle == 0.0 {
-            stream.abs()
-        } else {
-            convection::yawed_cross_velocity(stream, self.yaw_angle, AXIAL_COOLING_RATIO)
-        };
+        let velocity = (self.shielding_factor * inputs.air_velocity).abs() * self.yaw_factor;
         let mut h = convection::coefficient(self.diameter, t, ambient, velocity);
         if self.emissivity != 0.0 {
             h += convection::radiation_coefficient(self.emissivity, t, ambient);

@@ -112,9 +112,7 @@ impl Actuator {
             .model
             .point(t, &self.state)
             .map_err(|NoEquilibrium| ModelError::NoEquilibrium { t })?;
-        let temp = self.state[slot::TEMPERATURE];
-        let loss = self.model.wire.convective_loss(temp, &p.inputs);
-        Ok([p.t_dot, p.sigma_dot, p.power, loss])
+        Ok([p.t_dot, p.sigma_dot, p.power, p.convective_loss])
     }
 
     /// The event indicators at the current time and state, on the current

@@ -67,8 +67,11 @@ fn each_module_of_a_pack_does_what_one_muscle_does() {
     }
 }
 
+/// The descriptions' "equals current (power) when modules = 1": the
+/// module's figures are the pack's to the bit (the paper actuator's own
+/// figures are held by tests/golden and tests/model/paper.rs).
 #[test]
-fn one_module_is_the_paper_actuator_bit_for_bit() {
+fn one_module_reports_the_packs_current_and_power_to_the_bit() {
     let p = Parameters::table1();
     assert_eq!((p.modules, p.modules_in_series), (1, 1));
     let rows = cycle(p, 7.0, 0.0);
