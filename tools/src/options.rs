@@ -43,6 +43,12 @@ pub fn between(option: &str, value: f64, lo: f64, hi: f64) -> Result<(), String>
     )
 }
 
+/// `value` must lie in [`lo`, `hi`] (a fraction, say).
+pub fn within(option: &str, value: f64, lo: f64, hi: f64) -> Result<(), String> {
+    let ok = (lo..=hi).contains(&value);
+    check(option, ok, &format!("must lie in [{lo}, {hi}]"), value)
+}
+
 /// `value` must be > 0 and at most `max` (in `unit`).
 pub fn positive_at_most(option: &str, value: f64, max: f64, unit: &str) -> Result<(), String> {
     let ok = value > 0.0 && value <= max;

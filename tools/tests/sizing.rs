@@ -222,6 +222,21 @@ fn size_refuses_bad_options_by_name_rule_and_value() {
             "50",
             "--ambient-min must be at most --ambient-max (35), got 50",
         ),
+        (
+            "--max-wire-temperature",
+            "inf",
+            "--max-wire-temperature must be finite, got inf",
+        ),
+        (
+            "--max-modules",
+            "20000",
+            "--max-modules must be at most the model's modules (10000), got 20000",
+        ),
+        (
+            "--ambient-max",
+            "110",
+            "--ambient-max must be at most --max-wire-temperature less 20 K (100), got 110",
+        ),
     ] {
         let o = Command::new(bin)
             .args(["size", option, value])

@@ -9,6 +9,7 @@ use super::search::{self, Outcome};
 use super::space::{Space, FLEXINOL_DIAMETERS};
 use crate::options;
 use indicatif::{ProgressBar, ProgressStyle};
+use sma_model::params::{ParameterSpec, MAX_LEVELS};
 use sma_model::KELVIN_OFFSET;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -244,12 +245,8 @@ impl SizeArgs {
         }
         options::positive_at_most("--step", self.step, 10.0, "s")?;
         options::non_negative("--air-velocity", self.air_velocity)?;
-        if !(self.shielding_factor >= 0.0 && self.shielding_factor <= 1.0) {
-            return Err(format!(
-                "--shielding-factor must lie in [0, 1], got {}",
-                self.shielding_factor
-            ));
-        }
+        options::within("--shielding-factor", self.shielding_factor, 0.0, 1.0)?;
+        options::finite("--max-wire-temperature", self.max_wire_temperature)?;
         options::positive_at_most("--open-hours", self.open_hours, 24.0, "h")?;
         options::finite("--ambient-min", self.ambient_min)?;
         options::at_most(
@@ -261,7 +258,7 @@ impl SizeArgs {
         options::at_most(
             "--ambient-max",
             self.ambient_max,
-            "--max-wire-temperature",
+            "--max-wire-temperature less 20 K",
             self.max_wire_temperature - 20.0,
         )?;
         Ok(Request {
@@ -310,14 +307,25 @@ impl SizeArgs {
         }
         for &n in &self.levels {
             options::at_least("--levels", n, 1)?;
-            options::at_most("--levels", f64::from(n), "the model's levels", 5.0)?;
+            options::at_most(
+                "--levels",
+                f64::from(n),
+                "the model's levels",
+                MAX_LEVELS as f64,
+            )?;
         }
         options::at_least("--max-modules", self.max_modules, 1)?;
+        let (_, most) = ParameterSpec::named("modules")
+            .expect("a model parameter")
+            .range;
+        options::at_most(
+            "--max-modules",
+            f64::from(self.max_modules),
+            "the model's modules",
+            most,
+        )?;
         for &x in &self.lever_positions {
-            let ok = (0.0..=1.0).contains(&x);
-            if !ok {
-                return Err(format!("--lever-positions must lie in [0, 1], got {x}"));
-            }
+            options::within("--lever-positions", x, 0.0, 1.0)?;
         }
         if let Some(g) = self.lever_ratio {
             options::positive("--lever-ratio", g)?;

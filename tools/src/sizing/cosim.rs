@@ -20,8 +20,8 @@ use super::damper::Linkage;
 use super::request::{Request, ARRIVAL};
 use super::screen;
 use super::space::Candidate;
-use radau5::SolverConfig;
-use sma_model::wire::Wire;
+use crate::studies::evaluate::solver_config;
+use sma_model::wire::{joule_power, Wire};
 use sma_model::{Actuator, Inputs, ModelError, Outputs};
 
 /// The thermostat's closed-loop time constant (s): its gain is C / this.
@@ -29,16 +29,6 @@ pub const CONTROL_TIME: f64 = 2.0;
 
 /// The thermostat's integral time (s).
 pub const INTEGRAL_TIME: f64 = 10.0;
-
-/// The solver settings of the FMU's default `relative_tolerance` (1e-8,
-/// also its absolute tolerance).
-pub fn fmu_solver() -> SolverConfig {
-    SolverConfig {
-        rtol: 1e-8,
-        atol: 1e-8,
-        ..SolverConfig::default()
-    }
-}
 
 /// One communication point as the master saw it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -159,7 +149,7 @@ fn drive(request: &Request, thermostat: &mut Thermostat, y: &Outputs) -> f64 {
     let r = y.resistance;
     let limit = request
         .power_budget
-        .min(request.supply_voltage * request.supply_voltage / r);
+        .min(joule_power(request.supply_voltage, r));
     (thermostat.power(y.wire_temperature, limit, request.step) * r).sqrt()
 }
 
@@ -234,7 +224,8 @@ fn drive_loop(
 ) -> Result<(), Missed> {
     let model = |_: ModelError| Missed::Model;
     let p = candidate.parameters(request, ambient);
-    let mut a = Actuator::new(p, fmu_solver()).map_err(model)?;
+    // The FMU's default relative_tolerance, so the .fmu reruns the same bits.
+    let mut a = Actuator::new(p, solver_config(1e-8)).map_err(model)?;
     let linkage = Linkage {
         damper: request.damper,
         ratio: candidate.lever_ratio,
@@ -243,11 +234,11 @@ fn drive_loop(
     let (mut angle, mut force, mut phase) = (0.0, 0.0, Phase::Open);
     let mut t = 0.0;
     loop {
-        let y = a.outputs();
+        let (y, energy) = a.outputs_and_energy();
+        let energy = energy.electrical;
         let compliance = -a.input_sensitivities().stroke_by_load;
         let settled = linkage.settle(y.stroke + compliance * force, compliance, angle);
         (angle, force) = (settled.angle, settled.force);
-        let energy = a.energy().electrical;
         phase = match next_phase(phase, (t, angle, energy), request, &mut out.figures)? {
             Next::Go(phase) => phase,
             Next::Finished => return Ok(()),

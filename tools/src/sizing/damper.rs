@@ -41,13 +41,6 @@ impl Damper {
     pub fn peak_torque(&self) -> f64 {
         self.torque_closed.max(self.torque_open) + self.friction
     }
-
-    /// ∫ τ dθ from closed to open plus the friction's share (J): the work
-    /// one opening takes.
-    pub fn opening_work(&self) -> f64 {
-        0.5 * (self.torque_closed + self.torque_open) * self.rotation
-            + self.friction * self.rotation
-    }
 }
 
 /// The lever and cable between the pack's arm and the blade.

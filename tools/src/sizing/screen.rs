@@ -19,7 +19,7 @@ use super::request::Request;
 use super::space::{Candidate, Module};
 use radau5::SolverConfig;
 use sma_model::kinetics::Transformation;
-use sma_model::wire::Wire;
+use sma_model::wire::{joule_power, Wire};
 use sma_model::{Actuator, Inputs, ModelError, Parameters};
 
 /// What one module does, held hot.
@@ -41,8 +41,9 @@ pub struct Characteristic {
 /// Why a candidate cannot meet the request, and the limit that says so.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Reject {
-    /// The module voltage is above `max_voltage` at the supply voltage.
-    Voltage,
+    /// The module design cannot be characterised: no equilibrium when
+    /// heated to its working temperature.
+    Uncharacterised,
     /// The supply cannot bring the pack to its austenite start within the
     /// power budget (or at the supply voltage).
     Power,
@@ -62,7 +63,7 @@ impl Reject {
     /// What the limit is, in words.
     pub fn describe(self) -> &'static str {
         match self {
-            Self::Voltage => "the module voltage at the supply is above max_voltage",
+            Self::Uncharacterised => "the module has no equilibrium when heated to its working temperature",
             Self::Power => "the power budget (or the supply voltage) cannot heat the pack to its austenite start",
             Self::Work => "the pack's stroke and stiffness cannot turn the damper through its rotation by any lever",
             Self::Stress => "the pull at the open stop puts the wire above the design stress",
@@ -76,7 +77,7 @@ impl Reject {
 /// The steady voltage that holds a module's wire of resistance `resistance`
 /// (Ω) at `target` (K).
 fn holding_voltage(wire: &Wire, inputs: &Inputs, target: f64, resistance: f64) -> f64 {
-    let power = wire.conductance_at(target, inputs) * (target - inputs.ambient_temperature);
+    let power = wire.convective_loss(target, inputs);
     (power * resistance).sqrt()
 }
 
@@ -118,7 +119,7 @@ pub fn steady_power(module: &Module, request: &Request, target: f64) -> f64 {
 /// request's air at `p`'s ambient: the power that holds it there.
 pub fn steady_loss(p: &Parameters, request: &Request, target: f64) -> f64 {
     let air = request.air(p.ambient_temperature);
-    Wire::new(p).conductance_at(target, &air) * (target - p.ambient_temperature)
+    Wire::new(p).convective_loss(target, &air)
 }
 
 /// The free stress a module may have hot: 80 % of the design stress, the
@@ -199,17 +200,15 @@ pub fn lever_window(
 /// The bounds of one pack that no controller can beat.
 pub fn bounds(candidate: &Candidate, request: &Request) -> Result<(), Reject> {
     let (cold, hot) = request.ambient_range;
+    // (Space::wirings keeps only wirings whose module voltage is within
+    // max_voltage.)
     let p = candidate.parameters(request, cold);
-    let s = f64::from(candidate.modules_in_series);
-    if request.supply_voltage / s > p.max_voltage {
-        return Err(Reject::Voltage);
-    }
     let wire = Wire::new(&p);
     let temperatures = |sigma: f64| Transformation::new(&p).modified_temperatures(sigma);
     let [a_s, a_f, _, _] = temperatures(p.initial_stress());
     let air = |ambient: f64| request.air(ambient);
-    let start_power = wire.conductance_at(a_s, &air(cold)) * (a_s - cold);
-    let supply_power = request.supply_voltage.powi(2) / wire.resistance(0.0);
+    let start_power = wire.convective_loss(a_s, &air(cold));
+    let supply_power = joule_power(request.supply_voltage, wire.resistance(0.0));
     let available = request.power_budget.min(supply_power);
     if available <= start_power {
         return Err(Reject::Power);

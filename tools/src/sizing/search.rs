@@ -23,8 +23,6 @@ pub struct Evaluated {
 pub struct Outcome {
     /// Candidates considered (module designs × wirings × lever positions).
     pub candidates: usize,
-    /// Module designs whose characterisation failed (no equilibrium hot).
-    pub uncharacterised: usize,
     /// Candidates refused by each screen.
     pub rejected: BTreeMap<Reject, usize>,
     /// Every co-simulated candidate.
@@ -63,8 +61,7 @@ pub fn search(
         let per_module = wirings.len() * space.levers();
         outcome.candidates += per_module;
         let Some(c) = c else {
-            outcome.uncharacterised += 1;
-            *outcome.rejected.entry(Reject::Work).or_default() += per_module;
+            *outcome.rejected.entry(Reject::Uncharacterised).or_default() += per_module;
             continue;
         };
         outcome.characterised.push((*module, *c));

@@ -54,15 +54,9 @@ pub fn run(
     Ok(samples)
 }
 
-/// The solver settings for a relative tolerance, mapped as the FMU maps its
-/// `relative_tolerance` parameter: the same value as absolute tolerance.
-pub fn solver_config(rtol: f64) -> SolverConfig {
-    SolverConfig {
-        rtol,
-        atol: rtol,
-        ..SolverConfig::default()
-    }
-}
+/// The solver settings of a relative tolerance, as the FMU maps its
+/// `relative_tolerance` (one implementation, the studies').
+pub use sma_actuator_tools::studies::evaluate::solver_config;
 
 /// The model itself, called directly.
 pub struct Native {
