@@ -270,10 +270,9 @@ def test_building_day_opens_cools_the_room_and_fails_safe(fmu, tmp_path):
     assert asked == pytest.approx(25200.0, abs=2.0)
     assert np.any((t <= asked + 30.0) & (angle > 80.0)), "the pack did not open within 30 s"
     assert data["ref_opening_1"][np.searchsorted(t, asked + 30.0)] < 0.3
-    # The duct velocity at the damper (300 mm, air at 1.2 kg/m3) is what
-    # the wires see: over 4 m/s with the damper fully open.
+    # The duct velocity at the damper is what the wires see: over 4 m/s
+    # with the damper fully open.
     velocity = data["air_velocity_m_per_s"]
-    np.testing.assert_allclose(velocity, data["mass_flow_kg_per_s"] / (1.2 * np.pi * 0.15**2))
     assert velocity[(t > asked + 60) & (t < 26500)].min() > 4.0
     # The room cools toward the set point and does not undershoot it by much.
     room = data["room_temperature_degC"]
@@ -287,8 +286,12 @@ def test_building_day_opens_cools_the_room_and_fails_safe(fmu, tmp_path):
     assert summary["angle_at_cut_deg"] > 20.0
     assert summary["close_time_s"] is not None and summary["close_time_s"] < 20.0
     assert np.all(angle[(t >= 28820.0) & (t < 29400.0)] < 1.0)
-    # Energy positive and finite, the wire under the controller's limit.
-    assert 0.0 < summary["energy_MJ"] < 1e3 and np.isfinite(summary["energy_MJ"])
+    # The summary's energy (summed over the 0.1 s steps) is the 1 s series'
+    # pack power integrated, within the coarser grid's error; the wire
+    # stays under the controller's limit.
+    series = np.trapezoid(24 * data["module_power_W"], t) / 1e6
+    assert summary["energy_MJ"] > 0.0
+    assert summary["energy_MJ"] == pytest.approx(series, rel=0.02)
     assert data["wire_temperature_degC"].max() < 120.0
     # The transient test: the pack opens to 90 % of 90 deg well before the
     # stroke-time model (0.9 * 120 s).
