@@ -1,11 +1,9 @@
-//! The FMU's side of the interface (`sma-codegen` reads
-//! `modelDescription/variables.toml` and checks it): writes into OUT_DIR
-//! - `variables.rs`: the Rust variable table and `binding.rs`: what each
-//!   variable is in the model (both included by src/fmi2/variables.rs),
-//! - `modelDescription.xml`: generated with quick-xml,
-//!
-//! both carrying the same GUID, a hash of the parsed interface. The model's
-//! parameter table is the `sma-model` crate's build script's.
+//! The FMI 2.0 description (`sma-codegen` reads
+//! `modelDescription/variables.toml` and checks it): writes
+//! `modelDescription.xml` into OUT_DIR, carrying the GUID, a hash of the
+//! parsed interface (the variable table with the same GUID is the
+//! `sma-instance` crate's build script's, the model's parameter table the
+//! `sma-model` crate's).
 
 use std::path::PathBuf;
 
@@ -19,17 +17,13 @@ fn main() {
     let xml = sma_codegen::xml::model_description(&interface, &guid, &version, &generated)
         .expect("in-memory write");
     sma_codegen::write(&out.join("modelDescription.xml"), &xml);
-    let table = sma_codegen::rust::variable_table(&interface, &guid);
-    sma_codegen::write(&out.join("variables.rs"), &table);
-    let binding = sma_codegen::binding::binding_table(&interface);
-    sma_codegen::write(&out.join("binding.rs"), &binding);
     keep_loaded_on_linux();
 }
 
 /// Links the Linux `.so` with `-z nodelete` (DF_1_NODELETE): dlclose never
 /// unloads it, so an importer that closes and reopens the library between
 /// instances finds its registries (live instances, FMU states) as it left
-/// them (src/fmi2/pin.rs says what the other platforms do). GNU ld, lld and
+/// them (crates/sma-instance/src/pin.rs says what the other platforms do). GNU ld, lld and
 /// zig's linker (cargo-zigbuild) take it; the MinGW and Mach-O linkers do not
 /// know `-z`, hence the target's OS, not the host's.
 fn keep_loaded_on_linux() {

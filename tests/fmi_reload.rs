@@ -5,7 +5,7 @@
 //!
 //! The library is kept loaded once it has handed out a handle (`-z nodelete`
 //! on Linux, pinned on Windows, dyld keeps images with thread-locals on the
-//! Mac: src/fmi2/pin.rs), so an instance created before the unload lives on
+//! Mac: crates/sma-instance/src/pin.rs), so an instance created before the unload lives on
 //! and is used through the reloaded library, independent of the new one.
 //! Two copies are two libraries: each refuses the other's handles.
 //!

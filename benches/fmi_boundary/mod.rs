@@ -7,9 +7,10 @@
 
 use sma_actuator::fmi2::ffi::*;
 use sma_actuator::fmi2::instance::{Instance, Request};
-use sma_actuator::fmi2::machine::Call;
+use sma_actuator::fmi2::machine::{Call, Interface, FLAVOUR};
 use sma_actuator::fmi2::types::*;
 use sma_actuator::fmi2::variables::{vr, GUID};
+use sma_instance::logger::Sink;
 use std::ffi::CString;
 use std::hint::black_box;
 use std::ptr;
@@ -64,11 +65,13 @@ fn c_instance(functions: &fmi2CallbackFunctions) -> fmi2Component {
 fn rust_instance(functions: &fmi2CallbackFunctions) -> Instance {
     let guid = CString::new(GUID).unwrap();
     let request = Request {
+        flavour: &FLAVOUR,
         name: Some(c"bench"),
-        fmu_type: fmi2CoSimulation,
-        guid: Some(&guid),
+        interface: Ok(Interface::CoSimulation),
+        token: Some(&guid),
         resource_location: None,
-        functions: Some(functions),
+        sink: functions.logger.map(Sink::Fmi2),
+        environment: functions.componentEnvironment,
         logging_on: false,
     };
     let mut i = Instance::instantiate(&request).expect("instantiates");

@@ -12,11 +12,14 @@
 #![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)] // the safety contract is the FMI standard's
 
-use super::instance::{Instance, Request};
-use super::machine::Call;
-use super::outcome::{Failure, Outcome};
+use super::machine::{Call, FLAVOUR};
+use super::status;
 use super::types::*;
 use libc::{c_char, size_t};
+use sma_instance::instance::{Instance, Request};
+use sma_instance::logger::Sink;
+use sma_instance::machine::Interface;
+use sma_instance::outcome::{Failure, Outcome};
 use std::any::Any;
 use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -122,18 +125,32 @@ pub unsafe extern "C" fn fmi2Instantiate(
     _visible: fmi2Boolean,
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
+    let functions = functions.as_ref();
     let request = Request {
+        flavour: &FLAVOUR,
         name: c_str(instanceName),
-        fmu_type: fmuType,
-        guid: c_str(fmuGUID),
+        interface: interface_of(fmuType),
+        token: c_str(fmuGUID),
         resource_location: c_str(fmuResourceLocation),
-        functions: functions.as_ref(),
+        sink: functions.and_then(|f| f.logger).map(Sink::Fmi2),
+        environment: functions.map_or(ptr::null_mut(), |f| f.componentEnvironment),
         logging_on: loggingOn != fmi2False,
     };
     let instantiate = || Instance::instantiate(&request).map(Instance::register);
     match catch_unwind(instantiate) {
         Ok(Some(component)) => component,
         _ => ptr::null_mut(),
+    }
+}
+
+/// The interface of an fmuType, or why it is none.
+fn interface_of(fmu_type: fmi2Type) -> Result<Interface, String> {
+    match fmu_type {
+        fmi2ModelExchange => Ok(Interface::ModelExchange),
+        fmi2CoSimulation => Ok(Interface::CoSimulation),
+        _ => Err(format!(
+            "fmuType {fmu_type} is not supported: fmi2ModelExchange = 0 or fmi2CoSimulation = 1"
+        )),
     }
 }
 
@@ -436,7 +453,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
 ) -> fmi2Status {
     guard(c, Call::GetStatus, |i| {
         let value = out(value, "value")?;
-        *value = i.status(s)?;
+        *value = status::status(i, s)?;
         Ok(())
     })
 }
@@ -449,7 +466,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
 ) -> fmi2Status {
     guard(c, Call::GetRealStatus, |i| {
         let value = out(value, "value")?;
-        *value = i.real_status(s)?;
+        *value = status::real_status(i, s)?;
         Ok(())
     })
 }
@@ -462,7 +479,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
 ) -> fmi2Status {
     guard(c, Call::GetIntegerStatus, |i| {
         let value = out(value, "value")?;
-        *value = i.integer_status(s)?;
+        *value = status::integer_status(i, s)?;
         Ok(())
     })
 }
@@ -475,7 +492,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
 ) -> fmi2Status {
     guard(c, Call::GetBooleanStatus, |i| {
         let value = out(value, "value")?;
-        *value = fmi2Boolean::from(i.boolean_status(s)?);
+        *value = fmi2Boolean::from(status::boolean_status(i, s)?);
         Ok(())
     })
 }
@@ -488,7 +505,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 ) -> fmi2Status {
     guard(c, Call::GetStringStatus, |i| {
         out(value, "value")?;
-        i.string_status(s)
+        status::string_status(i, s)
     })
 }
 

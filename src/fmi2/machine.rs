@@ -10,34 +10,9 @@
 //! either kind are checked by the same table. A function of one interface
 //! only ([`Call::interface`]) is refused on an instance of the other.
 
-use serde::{Deserialize, Serialize};
-
-/// The state of an instance. `StepInProgress` and `StepCanceled` exist in
-/// the standard but are never entered: this FMU runs synchronously
-/// (canRunAsynchronuously="false"), so fmi2DoStep never returns fmi2Pending.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Mode {
-    Instantiated = 1 << 0,
-    InitializationMode = 1 << 1,
-    StepComplete = 1 << 2,
-    StepInProgress = 1 << 3,
-    StepFailed = 1 << 4,
-    StepCanceled = 1 << 5,
-    Terminated = 1 << 6,
-    Error = 1 << 7,
-    Fatal = 1 << 8,
-    /// Model Exchange: discrete equations active (FMI 2.0, section 3.2.3).
-    EventMode = 1 << 9,
-    /// Model Exchange: the importer integrates, relations are frozen.
-    ContinuousTimeMode = 1 << 10,
-}
-
-impl Mode {
-    /// This state's bit in a [`Call::allowed`] mask.
-    pub const fn bit(self) -> u16 {
-        self as u16
-    }
-}
+use sma_instance::machine::{Flavour, Function};
+pub use sma_instance::machine::{Interface, Mode};
+use std::borrow::Cow;
 
 const I: u16 = Mode::Instantiated.bit();
 const INIT: u16 = Mode::InitializationMode.bit();
@@ -160,12 +135,26 @@ fmi2_functions! {
     CompletedIntegratorStep: ModelExchange, CTM;
 }
 
-/// Which interface a function belongs to: a function of the other one
-/// is refused whatever the state.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Interface {
-    CoSimulation,
-    ModelExchange,
+impl Function for Call {
+    fn name(self) -> &'static str {
+        Call::name(self)
+    }
+
+    fn allowed(self) -> u16 {
+        Call::allowed(self)
+    }
+
+    fn interface(self) -> Option<Interface> {
+        Call::interface(self)
+    }
+
+    fn after_discard(self) -> Option<Mode> {
+        (self == Call::DoStep).then_some(Mode::StepFailed)
+    }
+
+    fn state_name(mode: Mode) -> &'static str {
+        mode.name()
+    }
 }
 
 impl Call {
@@ -177,26 +166,20 @@ impl Call {
 
 /// The names of the states in a mask, for messages.
 pub fn mode_names(mask: u16) -> String {
-    use Mode::*;
-    let all = [
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepInProgress,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        Error,
-        Fatal,
-        EventMode,
-        ContinuousTimeMode,
-    ];
-    let names: Vec<String> = all
-        .iter()
-        .filter(|m| mask & m.bit() != 0)
-        .map(|m| format!("{m:?}"))
-        .collect();
-    names.join(", ")
+    sma_instance::machine::mode_names::<Call>(mask)
+}
+
+/// The FMI 2.0 instance: the GUID, its FMU states' magic, the messages as written.
+pub static FLAVOUR: Flavour = Flavour {
+    token_name: "fmuGUID",
+    token: sma_instance::GUID,
+    state_magic: *b"SMAFMUS\0",
+    wording: as_written,
+};
+
+/// The instance's messages are written in the 2.0 words.
+fn as_written(message: &str) -> Cow<'_, str> {
+    Cow::Borrowed(message)
 }
 
 #[cfg(test)]

@@ -17,7 +17,7 @@
  * Before the run it does what some importers do (fmi4c; FreeLibrary and
  * LoadLibrary on Windows): it creates an idle instance, unloads the binary
  * (dlclose, FreeLibrary) and loads it again. The FMU keeps its library loaded
- * (src/fmi2/pin.rs), so the run's instance must get another handle than the
+ * (crates/sma-instance/src/pin.rs), so the run's instance must get another handle than the
  * idle one, and the idle one must still answer through the new load, at the
  * ambient temperature (298.15 K) and untouched by the run; stderr says so.
  *

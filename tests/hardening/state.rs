@@ -8,7 +8,7 @@
 //! only exception: payloads whose checksum was fixed up on purpose, which
 //! are then checked to be usable without a panic or a non-finite output).
 //!
-//! The byte form (src/fmi2/fmu_state.rs, version 6): magic `SMAFMUS\0` (8),
+//! The byte form (crates/sma-instance/src/fmu_state.rs, version 6): magic `SMAFMUS\0` (8),
 //! version u32 (6), FNV-1a 64 of the GUID (8), payload length u64 (8),
 //! FNV-1a 64 of the payload (8), payload (JSON).
 //!

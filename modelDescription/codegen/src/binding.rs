@@ -1,5 +1,5 @@
 //! The FMU's side of the outputs and parameters: `binding.rs`, included by
-//! src/fmi2/variables.rs. `binding(var)` says what every variable is in the
+//! crates/sma-instance/src/variables.rs. `binding(var)` says what every variable is in the
 //! model, derived from its declaration:
 //! - the independent variable, the inputs, the state derivatives (their row);
 //! - a Real output: its field of `Outputs` and `OutputRates`, and its
@@ -8,7 +8,7 @@
 //! - a model parameter: its field of `Parameters` (Real or a count);
 //! - anything else (the FMU's own variables: `limit_action`,
 //!   `relative_tolerance`, the Integer outputs): `own::<name>()`, a function
-//!   src/fmi2/variables.rs writes by hand, so a new one does not compile
+//!   crates/sma-instance/src/variables.rs writes by hand, so a new one does not compile
 //!   until it says what the variable is.
 
 use super::outputs::{self, is_real_output, source};

@@ -1,5 +1,5 @@
 //! The Rust side of the interface: `Var`, `VARIABLES`, value references,
-//! GUID. Included by src/fmi2/variables.rs, which defines `VariableSpec`.
+//! GUID. Included by crates/sma-instance/src/variables.rs, which defines `VariableSpec`.
 
 use super::spec::{camel_case as camel, const_case, Interface, Variable};
 use std::fmt::Write;

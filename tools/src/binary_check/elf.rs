@@ -13,7 +13,7 @@
 //! - `needed`: `DT_NEEDED` only libc, libm, libgcc_s, the loader, and what
 //!   glibc before 2.34 kept apart (libpthread, libdl, librt);
 //! - `nodelete`: `DT_FLAGS_1` has `DF_1_NODELETE` (build.rs links with
-//!   `-z nodelete`): dlclose never unloads the library (src/fmi2/pin.rs);
+//!   `-z nodelete`): dlclose never unloads the library (crates/sma-instance/src/pin.rs);
 //! - `stack`: a `PT_GNU_STACK` without `PF_X`: glibc 2.41 and newer refuse
 //!   to dlopen a library that asks for an executable stack.
 

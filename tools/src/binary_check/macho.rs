@@ -13,7 +13,7 @@
 //!   `no-rust-symbols`, `dylibs` (only /usr/lib/ and /System/Library/),
 //!   `thread-vars` (a non-empty `__thread_vars` and
 //!   `MH_HAS_TLV_DESCRIPTORS`: dyld never unloads such an image,
-//!   src/fmi2/pin.rs), `min-os` (not above the platform's macOS) and, on
+//!   crates/sma-instance/src/pin.rs), `min-os` (not above the platform's macOS) and, on
 //!   arm64, `code-signature` (an embedded signature: Apple Silicon loads no
 //!   unsigned code).
 

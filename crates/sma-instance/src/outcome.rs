@@ -1,28 +1,28 @@
 //! How an FMI call fails: a status other than fmi2OK and the message the
 //! logger gets.
 
-use super::types::{fmi2Discard, fmi2Error, fmi2Status};
+use super::types::{Status, DISCARD, ERROR};
 
-/// A failed call: its status (fmi2Discard, fmi2Error or fmi2Fatal) and why.
+/// A failed call: its status (Discard, Error or Fatal) and why.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Failure {
-    pub status: fmi2Status,
+    pub status: Status,
     pub message: String,
 }
 
 impl Failure {
-    /// An fmi2Error with `message`.
+    /// An Error with `message`.
     pub fn error(message: impl Into<String>) -> Self {
         Self {
-            status: fmi2Error,
+            status: ERROR,
             message: message.into(),
         }
     }
 
-    /// An fmi2Discard with `message`.
+    /// A Discard with `message`.
     pub fn discard(message: impl Into<String>) -> Self {
         Self {
-            status: fmi2Discard,
+            status: DISCARD,
             message: message.into(),
         }
     }

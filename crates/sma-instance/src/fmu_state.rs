@@ -22,15 +22,16 @@
 //! Every field is checked before the payload is parsed, so truncated,
 //! garbage, bit-flipped or foreign bytes are an error, never a crash.
 
+use super::machine::Flavour;
 use super::machine::Mode;
 use super::outcome::{Failure, Outcome};
 use super::registry::{lock, Registry};
 use super::simulation::Simulation;
 use super::snapshot::{Snapshot, FORMAT as VERSION};
-use super::types::fmi2FMUstate;
-use super::variables::GUID;
+use super::types::Handle;
 
-/// The first 8 bytes of a serialized state.
+/// The first 8 bytes of a serialized FMI 2.0 state (an FMI 3.0 state
+/// starts with `SMAFMU3\0`: [`Flavour::state_magic`]).
 pub const MAGIC: [u8; 8] = *b"SMAFMUS\0";
 /// The header's length in bytes: magic, version, GUID hash, payload length,
 /// payload checksum (the payload starts here).
@@ -54,7 +55,7 @@ const NOT_LIVE: &str = "not a live FMU state of this FMU (foreign or already fre
 /// Registers a snapshot for the importer (owned by the instance `owner`),
 /// or refreshes the one at `reuse` (FMI lets the importer hand back a
 /// previous state to be overwritten).
-pub fn store(sim: &Simulation, reuse: fmi2FMUstate, owner: u64) -> Outcome<fmi2FMUstate> {
+pub fn store(sim: &Simulation, reuse: Handle, owner: u64) -> Outcome<Handle> {
     if reuse.is_null() {
         return Ok(STATES.insert(FmuState { sim: sim.clone() }, owner));
     }
@@ -63,7 +64,7 @@ pub fn store(sim: &Simulation, reuse: fmi2FMUstate, owner: u64) -> Outcome<fmi2F
 }
 
 /// Runs `f` on the snapshot behind an importer's handle, if it is live.
-pub fn with<R>(state: fmi2FMUstate, f: impl FnOnce(&mut Simulation) -> R) -> Outcome<R> {
+pub fn with<R>(state: Handle, f: impl FnOnce(&mut Simulation) -> R) -> Outcome<R> {
     if state.is_null() {
         return Err(Failure::error("the FMU state is NULL"));
     }
@@ -74,7 +75,7 @@ pub fn with<R>(state: fmi2FMUstate, f: impl FnOnce(&mut Simulation) -> R) -> Out
 
 /// Frees a state (NULL is a no-op); a handle that is not a live state of
 /// this FMU is an error and is left alone.
-pub fn free(state: fmi2FMUstate) -> Outcome {
+pub fn free(state: Handle) -> Outcome {
     if state.is_null() || STATES.remove(state).is_some() {
         return Ok(());
     }
@@ -88,12 +89,12 @@ pub fn free_all(owner: u64) -> usize {
 }
 
 /// The byte form of a snapshot.
-pub fn serialize(sim: &Simulation) -> Vec<u8> {
+pub fn serialize(sim: &Simulation, flavour: &Flavour) -> Vec<u8> {
     let payload = serde_json::to_vec(&Snapshot::of(sim)).expect("the snapshot is plain data");
     let mut out = Vec::with_capacity(HEADER + payload.len());
-    out.extend_from_slice(&MAGIC);
+    out.extend_from_slice(&flavour.state_magic);
     out.extend_from_slice(&VERSION.to_le_bytes());
-    out.extend_from_slice(&fnv1a(GUID.as_bytes()).to_le_bytes());
+    out.extend_from_slice(&fnv1a(flavour.token.as_bytes()).to_le_bytes());
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     out.extend_from_slice(&fnv1a(&payload).to_le_bytes());
     out.extend_from_slice(&payload);
@@ -101,7 +102,7 @@ pub fn serialize(sim: &Simulation) -> Vec<u8> {
 }
 
 /// A snapshot from its byte form; every way it can be wrong is an error.
-pub fn deserialize(bytes: &[u8]) -> Outcome<Simulation> {
+pub fn deserialize(bytes: &[u8], flavour: &Flavour) -> Outcome<Simulation> {
     let fail = |why: String| {
         Err(Failure::error(format!(
             "cannot restore the FMU state: {why}"
@@ -113,7 +114,7 @@ pub fn deserialize(bytes: &[u8]) -> Outcome<Simulation> {
             bytes.len()
         ));
     }
-    if bytes[..8] != MAGIC {
+    if bytes[..8] != flavour.state_magic {
         return fail("not a serialized state of this FMU (bad magic)".into());
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
@@ -123,9 +124,10 @@ pub fn deserialize(bytes: &[u8]) -> Outcome<Simulation> {
              another version of this FMU is not converted; save it again with this one)"
         ));
     }
-    if word(bytes, 12) != fnv1a(GUID.as_bytes()) {
+    if word(bytes, 12) != fnv1a(flavour.token.as_bytes()) {
+        let (name, token) = (flavour.token_name, flavour.token);
         return fail(format!(
-            "saved by an FMU with another interface (GUID is not {GUID})"
+            "saved by an FMU with another interface ({name} is not {token})"
         ));
     }
     let payload = &bytes[HEADER..];
@@ -186,17 +188,41 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 mod tests {
     use super::*;
 
+    fn flavour(magic: &[u8; 8], token: &'static str) -> Flavour {
+        Flavour {
+            token_name: "fmuGUID",
+            token,
+            state_magic: *magic,
+            wording: |m| std::borrow::Cow::Borrowed(m),
+        }
+    }
+
     #[test]
     fn round_trip_and_rejections() {
+        let two = flavour(&MAGIC, crate::GUID);
         let sim = Simulation::start();
-        let bytes = serialize(&sim);
-        assert_eq!(deserialize(&bytes).unwrap(), sim);
-        assert!(deserialize(&bytes[..HEADER - 1]).is_err());
-        assert!(deserialize(&bytes[..bytes.len() - 1]).is_err());
+        let bytes = serialize(&sim, &two);
+        assert_eq!(deserialize(&bytes, &two).unwrap(), sim);
+        assert!(deserialize(&bytes[..HEADER - 1], &two).is_err());
+        assert!(deserialize(&bytes[..bytes.len() - 1], &two).is_err());
         for i in 0..bytes.len() {
             let mut flipped = bytes.clone();
             flipped[i] ^= 0x10;
-            assert!(deserialize(&flipped).is_err(), "flip at byte {i}");
+            assert!(deserialize(&flipped, &two).is_err(), "flip at byte {i}");
         }
+    }
+
+    #[test]
+    fn a_state_of_the_other_version_is_refused() {
+        let two = flavour(&MAGIC, crate::GUID);
+        let three = flavour(b"SMAFMU3\0", crate::INSTANTIATION_TOKEN);
+        let bytes = serialize(&Simulation::start(), &three);
+        assert!(deserialize(&bytes, &three).is_ok());
+        let why = deserialize(&bytes, &two).unwrap_err().message;
+        assert!(why.contains("bad magic"), "{why}");
+        let mut relabelled = bytes.clone();
+        relabelled[..8].copy_from_slice(&MAGIC);
+        let why = deserialize(&relabelled, &two).unwrap_err().message;
+        assert!(why.contains("another interface"), "{why}");
     }
 }

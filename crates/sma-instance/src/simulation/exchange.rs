@@ -41,10 +41,10 @@
 //! state carries it without a new field.
 
 use super::{Exchange, Simulation};
-use crate::fmi2::machine::Mode;
-use crate::fmi2::outcome::{Failure, Outcome};
-use crate::fmi2::settings::LimitAction;
-use crate::fmi2::variables::NUMBER_OF_EVENT_INDICATORS;
+use crate::machine::Mode;
+use crate::outcome::{Failure, Outcome};
+use crate::settings::LimitAction;
+use crate::variables::NUMBER_OF_EVENT_INDICATORS;
 use sma_model::actuator::exchange::{
     Crossing, INDICATORS, KINETIC_INDICATORS, LIMIT_INDICATORS, NOMINALS, STATES,
 };
@@ -454,7 +454,7 @@ fn count(n: usize, expected: usize, what: &str, kind: &str) -> Outcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi2::machine::Interface;
+    use crate::machine::Interface;
 
     /// A Model Exchange simulation after fmi2ExitInitializationMode (Table 1).
     fn event_mode() -> Simulation {
@@ -484,7 +484,7 @@ mod tests {
         let mut sim = event_mode();
         ramp_beyond_equilibrium(&mut sim);
         let f = sim.set_time(1.0).unwrap_err();
-        assert_eq!(f.status, crate::fmi2::types::fmi2Error, "{}", f.message);
+        assert_eq!(f.status, crate::types::ERROR, "{}", f.message);
         assert!(f.message.contains("fmi2SetTime(1)"), "{}", f.message);
         assert_eq!(sim.time, 0.0);
     }
@@ -494,11 +494,11 @@ mod tests {
         let mut sim = event_mode();
         ramp_beyond_equilibrium(&mut sim);
         // The model moved to t = 1 s unchecked, as if it had got there.
-        let snapshot = crate::fmi2::snapshot::Snapshot::of(&sim);
+        let snapshot = crate::snapshot::Snapshot::of(&sim);
         let mut v = serde_json::to_value(&snapshot).unwrap();
         v["actuator"]["time"] = 1.0.into();
         v["time"] = 1.0.into();
-        let snapshot: crate::fmi2::snapshot::Snapshot = serde_json::from_value(v).unwrap();
+        let snapshot: crate::snapshot::Snapshot = serde_json::from_value(v).unwrap();
         let mut sim = snapshot.restore().unwrap();
         sim.inputs = sim.live().inputs();
         sim.exchange_mut().pending = Some(0);

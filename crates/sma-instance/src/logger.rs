@@ -6,6 +6,8 @@
 
 use super::types::*;
 use super::variables::LOG_CATEGORIES;
+use libc::{c_char, c_void};
+use std::borrow::Cow;
 use std::ffi::{CStr, CString};
 
 /// The log categories of modelDescription.xml (their order there).
@@ -36,12 +38,12 @@ impl Category {
     }
 
     /// The category of a message that comes with `status`.
-    pub fn of_status(status: fmi2Status) -> Category {
+    pub fn of_status(status: Status) -> Category {
         match status {
-            fmi2Warning => Category::StatusWarning,
-            fmi2Discard => Category::StatusDiscard,
-            fmi2Error => Category::StatusError,
-            fmi2Fatal => Category::StatusFatal,
+            WARNING => Category::StatusWarning,
+            DISCARD => Category::StatusDiscard,
+            ERROR => Category::StatusError,
+            FATAL => Category::StatusFatal,
             _ => Category::Events,
         }
     }
@@ -57,20 +59,29 @@ impl Category {
 const STATUS_CATEGORIES: u32 = 0b1111;
 const ALL_CATEGORIES: u32 = (1 << Category::ALL.len()) - 1;
 
+/// fmi2CallbackLogger, printf-like: (environment, instance name, status,
+/// category, message, ...). This FMU passes no variadic arguments.
+pub type Fmi2Logger =
+    unsafe extern "C" fn(*mut c_void, *const c_char, Status, *const c_char, *const c_char, ...);
+
+/// fmi3LogMessageCallback: (instance environment, status, category, message).
+pub type Fmi3Logger = unsafe extern "C" fn(*mut c_void, Status, *const c_char, *const c_char);
+
+/// The importer's logger function, of either version.
+#[derive(Clone, Copy)]
+pub enum Sink {
+    Fmi2(Fmi2Logger),
+    Fmi3(Fmi3Logger),
+}
+
 /// The importer's logger, the instance name it is called with, and the
 /// enabled categories.
 pub struct Logger {
-    callback: unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    ),
-    environment: fmi2ComponentEnvironment,
+    sink: Sink,
+    environment: *mut c_void,
     instance_name: CString,
     enabled: u32,
+    wording: fn(&str) -> Cow<'_, str>,
 }
 
 // SAFETY: the environment pointer is the importer's, only passed back to
@@ -80,47 +91,64 @@ pub struct Logger {
 unsafe impl Send for Logger {}
 
 impl Logger {
-    /// A logger from the importer's callbacks; `None` if there is no
-    /// logger function.
-    pub fn new(functions: &fmi2CallbackFunctions, instance_name: &str, on: bool) -> Option<Self> {
-        Some(Self {
-            callback: functions.logger?,
-            environment: functions.componentEnvironment,
+    /// A logger sending to `sink` with the importer's `environment`;
+    /// `wording` rewrites each message in the version's words.
+    pub fn new(
+        sink: Sink,
+        environment: *mut c_void,
+        instance_name: &str,
+        on: bool,
+        wording: fn(&str) -> Cow<'_, str>,
+    ) -> Self {
+        Self {
+            sink,
+            environment,
             instance_name: c_string(instance_name),
             enabled: if on {
                 ALL_CATEGORIES
             } else {
                 STATUS_CATEGORIES
             },
-        })
+            wording,
+        }
     }
 
-    /// The instance name as given to fmi2Instantiate.
+    /// The instance name as given at instantiation.
     pub fn instance_name(&self) -> &str {
         self.instance_name.to_str().unwrap_or("")
     }
 
     /// Sends `message` if its category (or logAll) is enabled.
-    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
+    pub fn log(&self, status: Status, category: Category, message: &str) {
         if self.enabled & (category.bit() | Category::All.bit()) == 0 {
             return;
         }
-        let text = c_string(&escape(message));
+        let message = (self.wording)(message);
         let category = c_string(category.name());
         // SAFETY: the importer promised a valid logger for the instance's
         // lifetime; all strings are NUL-terminated and outlive the call.
         unsafe {
-            (self.callback)(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.as_ptr(),
-                text.as_ptr(),
-            );
+            match self.sink {
+                Sink::Fmi2(callback) => {
+                    let text = c_string(&escape(&message));
+                    callback(
+                        self.environment,
+                        self.instance_name.as_ptr(),
+                        status,
+                        category.as_ptr(),
+                        text.as_ptr(),
+                    );
+                }
+                // Not printf-like: the message as it is.
+                Sink::Fmi3(callback) => {
+                    let text = c_string(&message);
+                    callback(self.environment, status, category.as_ptr(), text.as_ptr());
+                }
+            }
         }
     }
 
-    /// fmi2SetDebugLogging: `on` for the named categories, or for all if
+    /// SetDebugLogging: `on` for the named categories, or for all if
     /// none is named. An unknown name changes nothing and is reported.
     pub fn set_categories(&mut self, on: bool, names: &[&CStr]) -> Result<(), String> {
         let mut mask = if names.is_empty() { ALL_CATEGORIES } else { 0 };

@@ -19,26 +19,29 @@ mod cosim;
 mod model_exchange;
 
 use super::fmu_state;
+use super::logger::Sink;
 use super::logger::{Category, Logger};
-use super::machine::{mode_names, Call, Interface, Mode};
+use super::machine::{mode_names, Flavour, Function, Interface, Mode};
 use super::outcome::{Failure, Outcome};
 use super::registry::{try_lock, Registry};
 use super::simulation::Simulation;
 use super::small::Small;
 use super::types::*;
-use super::variables::{Var, GUID};
+use super::variables::Var;
 use std::ffi::CStr;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// The live instances: an `fmi2Component` is a handle of this registry
+/// The live instances: an `fmi2Component` (`fmi3Instance`) is a handle of this registry
 /// (see [`super::registry`]), never an address the FMU dereferences.
 static INSTANCES: Registry<Instance> = Registry::new(0x5AC7);
 
 /// The next instance id (the owner of the FMU states an instance allocates).
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
-/// An FMU instance (what an `fmi2Component` points to).
+/// An FMU instance (what an `fmi2Component` or `fmi3Instance` stands for).
 pub struct Instance {
+    /// The version's token, FMU state magic and wording.
+    flavour: &'static Flavour,
     /// False once fmi2FreeInstance has run (a call that found the instance
     /// before it was unregistered then does nothing).
     live: bool,
@@ -51,43 +54,52 @@ pub struct Instance {
     warnings: Vec<String>,
 }
 
-/// The arguments of fmi2Instantiate, pointers already checked.
+/// The arguments of an instantiation (fmi2Instantiate,
+/// fmi3InstantiateCoSimulation, fmi3InstantiateModelExchange), pointers
+/// already checked.
 pub struct Request<'a> {
+    pub flavour: &'static Flavour,
     pub name: Option<&'a CStr>,
-    pub fmu_type: fmi2Type,
-    pub guid: Option<&'a CStr>,
+    /// The interface asked for, or why the request names none this FMU has.
+    pub interface: Result<Interface, String>,
+    /// The GUID (2.0) or instantiationToken (3.0) the importer passed.
+    pub token: Option<&'a CStr>,
     pub resource_location: Option<&'a CStr>,
-    pub functions: Option<&'a fmi2CallbackFunctions>,
+    /// The importer's logger (`None`: it passed none) and its environment.
+    pub sink: Option<Sink>,
+    pub environment: *mut libc::c_void,
     pub logging_on: bool,
 }
 
 impl Instance {
-    /// fmi2Instantiate: `None` (after logging why, where there is a logger)
-    /// for missing callbacks or logger, an empty name, a GUID that is not
-    /// ours, or an fmuType that is neither Co-Simulation nor Model Exchange.
+    /// fmi2Instantiate (fmi3Instantiate...): `None` (after logging why,
+    /// where there is a logger) for a missing logger, an empty name, a
+    /// token that is not ours, or an interface this FMU does not have.
     pub fn instantiate(r: &Request) -> Option<Instance> {
         let name = r
             .name
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let logger = Logger::new(r.functions?, &name, r.logging_on)?;
-        if let Err(why) = check_request(r, &name) {
-            logger.log(
-                fmi2Error,
-                Category::StatusError,
-                &format!("fmi2Instantiate: {why}"),
-            );
-            return None;
-        }
+        let wording = r.flavour.wording;
+        let logger = Logger::new(r.sink?, r.environment, &name, r.logging_on, wording);
+        let interface = match check_request(r, &name) {
+            Ok(interface) => interface,
+            Err(why) => {
+                let message = format!("fmi2Instantiate: {why}");
+                logger.log(ERROR, Category::StatusError, &message);
+                return None;
+            }
+        };
         let resource_location = r
             .resource_location
             .map(|s| s.to_string_lossy().into_owned());
         let instance = Instance {
+            flavour: r.flavour,
             live: true,
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             logger,
             resource_location: resource_location.unwrap_or_default(),
-            sim: Simulation::start_as(interface_of(r.fmu_type)),
+            sim: Simulation::start_as(interface),
             warnings: Vec::new(),
         };
         instance.event(&format!("fmi2Instantiate: instance `{name}` created"));
@@ -95,7 +107,7 @@ impl Instance {
     }
 
     /// Registers the instance: its handle is the importer's `fmi2Component`.
-    pub fn register(self) -> fmi2Component {
+    pub fn register(self) -> Handle {
         INSTANCES.insert(self, 0)
     }
 
@@ -103,7 +115,7 @@ impl Instance {
     /// NULL, a foreign or freed component, or an instance a call is still
     /// running on (re-entered from the logger, or another thread: the
     /// standard forbids both). The one place a component is resolved.
-    pub fn with_live<R>(c: fmi2Component, f: impl FnOnce(&mut Instance) -> R) -> Option<R> {
+    pub fn with_live<R>(c: Handle, f: impl FnOnce(&mut Instance) -> R) -> Option<R> {
         let shared = INSTANCES.get(c)?;
         let mut instance = try_lock(&shared)?;
         instance.live.then(|| f(&mut instance))
@@ -111,7 +123,7 @@ impl Instance {
 
     /// fmi2FreeInstance: unregisters and frees a live instance (in any
     /// state); anything else is left alone.
-    pub fn free(c: fmi2Component) {
+    pub fn free(c: Handle) {
         let retired = Self::with_live(c, Instance::retire);
         if retired.is_some() {
             INSTANCES.remove(c);
@@ -159,7 +171,7 @@ impl Instance {
 
     /// Runs `op` as `call`: checks the state, logs a failure and moves the
     /// state machine as the failure requires. Returns the call's status.
-    pub fn run<F>(&mut self, call: Call, op: F) -> fmi2Status
+    pub fn run<C: Function, F>(&mut self, call: C, op: F) -> Status
     where
         F: FnOnce(&mut Instance) -> Outcome,
     {
@@ -174,18 +186,18 @@ impl Instance {
             op(self)
         } else {
             Err(Failure::error(format!(
-                "not allowed in state {mode:?} (allowed in: {})",
-                mode_names(call.allowed())
+                "not allowed in state {} (allowed in: {})",
+                C::state_name(mode),
+                mode_names::<C>(call.allowed())
             )))
         };
         let warnings = std::mem::take(&mut self.warnings);
         match result {
-            Ok(()) if warnings.is_empty() => fmi2OK,
+            Ok(()) if warnings.is_empty() => OK,
             Ok(()) => {
                 let message = format!("{}: {}", call.name(), warnings.join("; "));
-                self.logger
-                    .log(fmi2Warning, Category::StatusWarning, &message);
-                fmi2Warning
+                self.logger.log(WARNING, Category::StatusWarning, &message);
+                WARNING
             }
             Err(f) => {
                 self.fail(call, &f);
@@ -200,7 +212,7 @@ impl Instance {
         self.warnings.extend(message);
     }
 
-    fn fail(&mut self, call: Call, f: &Failure) {
+    fn fail<C: Function>(&mut self, call: C, f: &Failure) {
         let category = Category::of_status(f.status);
         self.logger.log(
             f.status,
@@ -208,18 +220,18 @@ impl Instance {
             &format!("{}: {}", call.name(), f.message),
         );
         let mode = &mut self.sim.mode;
-        match f.status {
-            fmi2Fatal => *mode = Mode::Fatal,
-            fmi2Error if *mode != Mode::Fatal => *mode = Mode::Error,
-            fmi2Discard if call == Call::DoStep => *mode = Mode::StepFailed,
+        match (f.status, call.after_discard()) {
+            (FATAL, _) => *mode = Mode::Fatal,
+            (ERROR, _) if *mode != Mode::Fatal => *mode = Mode::Error,
+            (DISCARD, Some(next)) => *mode = next,
             _ => {}
         }
     }
 
     /// A panic inside `call`: fmi2Fatal, logged.
-    pub fn fatal(&mut self, call: Call, what: &str) {
+    pub fn fatal<C: Function>(&mut self, call: C, what: &str) {
         let f = Failure {
-            status: fmi2Fatal,
+            status: FATAL,
             message: format!("internal error (panic): {what}"),
         };
         self.fail(call, &f);
@@ -227,7 +239,7 @@ impl Instance {
 
     /// Logs an fmi2OK message in logEvents.
     fn event(&self, message: &str) {
-        self.logger.log(fmi2OK, Category::Events, message);
+        self.logger.log(OK, Category::Events, message);
     }
 
     /// fmi2SetDebugLogging.
@@ -284,7 +296,7 @@ impl Instance {
     }
 
     /// fmi2GetReal.
-    pub fn get_real(&self, vrs: &[fmi2ValueReference], out: &mut [f64]) -> Outcome {
+    pub fn get_real(&self, vrs: &[ValueReference], out: &mut [f64]) -> Outcome {
         let vars = resolve(vrs)?;
         let values = self.sim.get_reals(&vars)?;
         finite(&vars, &values, "")?;
@@ -293,7 +305,7 @@ impl Instance {
     }
 
     /// fmi2GetInteger.
-    pub fn get_integer(&self, vrs: &[fmi2ValueReference], out: &mut [fmi2Integer]) -> Outcome {
+    pub fn get_integer(&self, vrs: &[ValueReference], out: &mut [i32]) -> Outcome {
         let values = self.sim.get_integers(&resolve(vrs)?)?;
         out.copy_from_slice(&values);
         Ok(())
@@ -302,7 +314,7 @@ impl Instance {
     /// fmi2SetReal, all or nothing: inputs reach the model once, at the end.
     /// fmi2Warning (the values are set) when |voltage| crosses max_voltage
     /// or a load step takes the stress beyond yield_stress.
-    pub fn set_real(&mut self, vrs: &[fmi2ValueReference], values: &[f64]) -> Outcome {
+    pub fn set_real(&mut self, vrs: &[ValueReference], values: &[f64]) -> Outcome {
         let vars = resolve(vrs)?;
         let load_before = self.sim.inputs.load_force;
         self.sim.set_reals(&vars, values)?;
@@ -316,7 +328,7 @@ impl Instance {
     }
 
     /// fmi2SetInteger, all or nothing.
-    pub fn set_integer(&mut self, vrs: &[fmi2ValueReference], values: &[fmi2Integer]) -> Outcome {
+    pub fn set_integer(&mut self, vrs: &[ValueReference], values: &[i32]) -> Outcome {
         let vars = resolve(vrs)?;
         let mut next = self.sim.clone();
         for (&var, &value) in vars.iter().zip(values) {
@@ -328,7 +340,7 @@ impl Instance {
 
     /// fmi2Get/SetBoolean and fmi2Get/SetString: this FMU has no such
     /// variables, so only an empty list succeeds.
-    pub fn no_variables_of(&self, type_name: &str, vrs: &[fmi2ValueReference]) -> Outcome {
+    pub fn no_variables_of(&self, type_name: &str, vrs: &[ValueReference]) -> Outcome {
         let Some(&vr) = vrs.first() else {
             return Ok(());
         };
@@ -341,13 +353,13 @@ impl Instance {
     }
 
     /// fmi2GetFMUstate (`reuse`: NULL or a state to overwrite).
-    pub fn get_fmu_state(&self, reuse: fmi2FMUstate) -> Outcome<fmi2FMUstate> {
+    pub fn get_fmu_state(&self, reuse: Handle) -> Outcome<Handle> {
         fmu_state::store(&self.sim, reuse, self.id)
     }
 
     /// fmi2SetFMUstate: also restores the state machine's state at saving.
     /// A state of the other interface is refused.
-    pub fn set_fmu_state(&mut self, state: fmi2FMUstate) -> Outcome {
+    pub fn set_fmu_state(&mut self, state: Handle) -> Outcome {
         let saved = fmu_state::with(state, |saved| saved.clone())?;
         if saved.is_model_exchange() != self.sim.is_model_exchange() {
             return Err(Failure::error(format!(
@@ -360,21 +372,23 @@ impl Instance {
     }
 
     /// fmi2FreeFMUstate: frees `*slot` (any instance's state) and clears it.
-    pub fn free_fmu_state(&mut self, slot: &mut fmi2FMUstate) -> Outcome {
+    pub fn free_fmu_state(&mut self, slot: &mut Handle) -> Outcome {
         fmu_state::free(*slot)?;
         *slot = std::ptr::null_mut();
         Ok(())
     }
 
     /// fmi2SerializedFMUstateSize.
-    pub fn serialized_size(&self, state: fmi2FMUstate) -> Outcome<usize> {
-        fmu_state::with(state, |saved| fmu_state::serialize(saved).len())
+    pub fn serialized_size(&self, state: Handle) -> Outcome<usize> {
+        fmu_state::with(state, |saved| {
+            fmu_state::serialize(saved, self.flavour).len()
+        })
     }
 
     /// fmi2SerializeFMUstate: `out` must have the size
     /// fmi2SerializedFMUstateSize gave.
-    pub fn serialize(&self, state: fmi2FMUstate, out: &mut [u8]) -> Outcome {
-        let bytes = fmu_state::with(state, |saved| fmu_state::serialize(saved))?;
+    pub fn serialize(&self, state: Handle, out: &mut [u8]) -> Outcome {
+        let bytes = fmu_state::with(state, |saved| fmu_state::serialize(saved, self.flavour))?;
         if bytes.len() != out.len() {
             return Err(Failure::error(format!(
                 "the buffer has {} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
@@ -389,40 +403,29 @@ impl Instance {
     /// fmi2DeSerializeFMUstate: the restored model is checked as a whole
     /// (see [`Simulation::check_restored`]): well-formed bytes can still hold
     /// an inconsistent state. `reuse`: NULL or a state to overwrite.
-    pub fn deserialize(&self, bytes: &[u8], reuse: fmi2FMUstate) -> Outcome<fmi2FMUstate> {
-        let sim = fmu_state::deserialize(bytes)?;
+    pub fn deserialize(&self, bytes: &[u8], reuse: Handle) -> Outcome<Handle> {
+        let sim = fmu_state::deserialize(bytes, self.flavour)?;
         fmu_state::store(&sim, reuse, self.id)
     }
 }
 
-fn check_request(r: &Request, name: &str) -> Result<(), String> {
+/// The interface asked for, if the request is one this FMU takes.
+fn check_request(r: &Request, name: &str) -> Result<Interface, String> {
     if name.is_empty() {
         return Err("the instance name is NULL or empty".into());
     }
-    match r.guid.map(CStr::to_bytes) {
-        None => return Err("fmuGUID is NULL".into()),
-        Some(g) if g != GUID.as_bytes() => {
+    let (token_name, ours) = (r.flavour.token_name, r.flavour.token);
+    match r.token.map(CStr::to_bytes) {
+        None => return Err(format!("{token_name} is NULL")),
+        Some(g) if g != ours.as_bytes() => {
             let g = String::from_utf8_lossy(g);
-            return Err(format!("fmuGUID {g} is not this FMU's GUID {GUID}"));
+            return Err(format!(
+                "{token_name} {g} is not this FMU's {token_name} {ours}"
+            ));
         }
         _ => {}
     }
-    if r.fmu_type != fmi2CoSimulation && r.fmu_type != fmi2ModelExchange {
-        return Err(format!(
-            "fmuType {} is not supported: fmi2ModelExchange = 0 or fmi2CoSimulation = 1",
-            r.fmu_type
-        ));
-    }
-    Ok(())
-}
-
-/// The interface of a checked fmuType.
-fn interface_of(fmu_type: fmi2Type) -> Interface {
-    if fmu_type == fmi2ModelExchange {
-        Interface::ModelExchange
-    } else {
-        Interface::CoSimulation
-    }
+    r.interface.clone()
 }
 
 /// The guard on every value returned with fmi2OK (fmi2GetReal,
@@ -442,8 +445,8 @@ fn finite(vars: &[Var], values: &[f64], what: &str) -> Outcome {
 
 /// The variables of a list of value references; an unknown one is an error.
 /// No heap allocation for a few references (see `fmi2::small`).
-fn resolve(vrs: &[fmi2ValueReference]) -> Outcome<Small<Var>> {
-    let one = |&vr: &fmi2ValueReference| {
+fn resolve(vrs: &[ValueReference]) -> Outcome<Small<Var>> {
+    let one = |&vr: &ValueReference| {
         Var::from_vr(vr).ok_or_else(|| Failure::error(format!("unknown value reference {vr}")))
     };
     Small::try_collect(vrs.iter().map(one), Var::Time)

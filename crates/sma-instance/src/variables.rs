@@ -35,6 +35,7 @@ pub struct VariableSpec {
 }
 
 include!(concat!(env!("OUT_DIR"), "/variables.rs"));
+include!(concat!(env!("OUT_DIR"), "/token.rs"));
 
 /// One of the inputs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -6,8 +6,8 @@
 //! `Simulation::directional`).
 
 use super::Simulation;
-use crate::fmi2::outcome::{Failure, Outcome};
-use crate::fmi2::variables::{binding, Binding, Input, Var, STATES};
+use crate::outcome::{Failure, Outcome};
+use crate::variables::{binding, Binding, Input, Var, STATES};
 use sma_model::actuator::exchange::NOMINALS;
 use sma_model::{Inputs, Outputs};
 

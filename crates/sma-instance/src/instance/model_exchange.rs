@@ -2,11 +2,11 @@
 //! and continuous states from the importer, derivatives and event
 //! indicators to it, and the mode changes of the ME state machine. A child
 //! of [`instance`](super) beside `cosim`; the model part is
-//! [`Simulation`](crate::fmi2::simulation::Simulation)'s.
+//! [`Simulation`](crate::simulation::Simulation)'s.
 
 use super::Instance;
-use crate::fmi2::machine::Mode;
-use crate::fmi2::outcome::{Failure, Outcome};
+use crate::machine::Mode;
+use crate::outcome::{Failure, Outcome};
 
 /// The fields of fmi2EventInfo this FMU fills (the rest are false / 0).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
