@@ -1,13 +1,10 @@
 //! The FMI 2.0 functions (the 34 of Co-Simulation, the 10 of Model
 //! Exchange), with the exact names and
-//! signatures of fmi2Functions.h. Pure glue: each runs inside
-//! `catch_unwind` (a panic becomes fmi2Fatal and a log message, never an
-//! unwind into the importer), resolves its component through the registry
-//! of live instances before anything else ([`Instance::with_live`]: a
-//! NULL, foreign or freed `fmi2Component` gets fmi2Error, there is no
-//! logger to tell), checks its array and out pointers for NULL and
-//! delegates to one [`Instance`] method, whose state check is
-//! [`Instance::run`].
+//! signatures of fmi2Functions.h. Pure glue: each runs through
+//! [`guard`] (`sma_instance::glue`: `catch_unwind`, the registry lookup of
+//! its `fmi2Component`, a panic as fmi2Fatal), checks its array and out
+//! pointers for NULL and delegates to one [`Instance`] method, whose state
+//! check is [`Instance::run`].
 
 #![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)] // the safety contract is the FMI standard's
@@ -16,73 +13,16 @@ use super::machine::{Call, FLAVOUR};
 use super::status;
 use super::types::*;
 use libc::{c_char, size_t};
+use sma_instance::glue::{c_str, guard, null, out, slice, slice_mut};
 use sma_instance::instance::{Instance, Request};
 use sma_instance::logger::Sink;
 use sma_instance::machine::Interface;
-use sma_instance::outcome::{Failure, Outcome};
-use std::any::Any;
 use std::ffi::CStr;
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::catch_unwind;
 use std::ptr;
 
 static TYPES_PLATFORM: &CStr = c"default";
 static VERSION: &CStr = c"2.0";
-
-/// Runs `body` as `call` on the live instance `c` (see module doc).
-fn guard<F>(c: fmi2Component, call: Call, body: F) -> fmi2Status
-where
-    F: FnOnce(&mut Instance) -> Outcome,
-{
-    let run = || Instance::with_live(c, |i| i.run(call, body)).unwrap_or(fmi2Error);
-    match catch_unwind(AssertUnwindSafe(run)) {
-        Ok(status) => status,
-        Err(panic) => {
-            let what = panic_text(&*panic);
-            let fatal = || Instance::with_live(c, |i| i.fatal(call, &what));
-            let _ = catch_unwind(AssertUnwindSafe(fatal));
-            fmi2Fatal
-        }
-    }
-}
-
-fn panic_text(panic: &(dyn Any + Send)) -> String {
-    if let Some(s) = panic.downcast_ref::<&str>() {
-        s.to_string()
-    } else if let Some(s) = panic.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".into()
-    }
-}
-
-fn null(what: &str) -> Failure {
-    Failure::error(format!("{what} is NULL"))
-}
-
-/// `n` elements at `p`; NULL is fine only for `n == 0`.
-unsafe fn slice<'a, T>(p: *const T, n: size_t, what: &str) -> Outcome<&'a [T]> {
-    match (p.is_null(), n) {
-        (_, 0) => Ok(&[]),
-        (true, _) => Err(null(what)),
-        (false, _) => Ok(std::slice::from_raw_parts(p, n)),
-    }
-}
-
-unsafe fn slice_mut<'a, T>(p: *mut T, n: size_t, what: &str) -> Outcome<&'a mut [T]> {
-    match (p.is_null(), n) {
-        (_, 0) => Ok(&mut []),
-        (true, _) => Err(null(what)),
-        (false, _) => Ok(std::slice::from_raw_parts_mut(p, n)),
-    }
-}
-
-unsafe fn out<'a, T>(p: *mut T, what: &str) -> Outcome<&'a mut T> {
-    p.as_mut().ok_or_else(|| null(what))
-}
-
-unsafe fn c_str<'a>(p: fmi2String) -> Option<&'a CStr> {
-    (!p.is_null()).then(|| CStr::from_ptr(p))
-}
 
 // ----------------------------------------------------------------- common
 

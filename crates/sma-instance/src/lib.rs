@@ -14,6 +14,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod fmu_state;
+pub mod glue;
 pub mod instance;
 pub mod logger;
 pub mod machine;

@@ -72,6 +72,8 @@ pub type Fmi3Logger = unsafe extern "C" fn(*mut c_void, Status, *const c_char, *
 pub enum Sink {
     Fmi2(Fmi2Logger),
     Fmi3(Fmi3Logger),
+    /// FMI 3.0 lets an importer pass no logger (`logMessage` = NULL).
+    Silent,
 }
 
 /// The importer's logger, the instance name it is called with, and the
@@ -144,6 +146,7 @@ impl Logger {
                     let text = c_string(&message);
                     callback(self.environment, status, category.as_ptr(), text.as_ptr());
                 }
+                Sink::Silent => {}
             }
         }
     }
