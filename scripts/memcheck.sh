@@ -92,4 +92,15 @@ echo "memcheck: $exe me_calls::"
 status=0
 memcheck "$exe" me_calls:: --test-threads=1 || status=$?
 echo "memcheck: model exchange, valgrind exit $status"
+if [ "$status" -ne 0 ]; then
+    exit "$status"
+fi
+
+# The FMI 3.0 functions: state machines, bad calls, foreign pointers, the
+# paper protocol against the 2.0 functions (fmi3/tests/fmi3/).
+exe=$(test_exe fmi3)
+echo "memcheck: $exe (FMI 3.0)"
+status=0
+memcheck "$exe" --test-threads=1 || status=$?
+echo "memcheck: FMI 3.0, valgrind exit $status"
 exit "$status"

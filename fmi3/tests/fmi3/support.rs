@@ -1,0 +1,171 @@
+//! An FMI 3.0 instance driven through the exported functions, with the
+//! messages its logger got.
+
+use sma_actuator_fmi3::ffi::*;
+use sma_actuator_fmi3::types::*;
+use sma_actuator_fmi3::INSTANTIATION_TOKEN;
+use std::ffi::{CStr, CString};
+use std::ptr;
+use std::sync::Mutex;
+
+/// Log lines (instance name, status, message); the tests run in parallel,
+/// so each names its instances.
+static LOG: Mutex<Vec<(String, fmi3Status, String)>> = Mutex::new(Vec::new());
+
+/// The logger: the environment is the instance's name (a leaked CString).
+pub unsafe extern "C" fn record(
+    environment: fmi3InstanceEnvironment,
+    status: fmi3Status,
+    _category: fmi3String,
+    message: fmi3String,
+) {
+    let text = |p: *const libc::c_char| CStr::from_ptr(p).to_string_lossy().into_owned();
+    let name = text(environment.cast());
+    LOG.lock().unwrap().push((name, status, text(message)));
+}
+
+/// The messages logged for the instance `name`.
+pub fn messages(name: &str) -> Vec<(fmi3Status, String)> {
+    let log = LOG.lock().unwrap();
+    let mine = log.iter().filter(|l| l.0 == name);
+    mine.map(|l| (l.1, l.2.clone())).collect()
+}
+
+/// The names handed out as environments (kept, so valgrind sees no leak).
+static NAMES: Mutex<Vec<CString>> = Mutex::new(Vec::new());
+
+/// The environment pointer that names `name` in the log.
+pub fn environment(name: &str) -> fmi3InstanceEnvironment {
+    let name = CString::new(name).unwrap();
+    // The CString's heap buffer does not move when the CString does.
+    let pointer = name.as_ptr().cast_mut().cast();
+    NAMES.lock().unwrap().push(name);
+    pointer
+}
+
+/// A live instance, freed when dropped.
+pub struct Fmu {
+    pub handle: fmi3Instance,
+    pub name: String,
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        unsafe { fmi3FreeInstance(self.handle) };
+    }
+}
+
+impl Fmu {
+    /// A Co-Simulation instance (no event mode, early return allowed).
+    pub fn co_simulation(name: &str) -> Fmu {
+        let (n, token) = (
+            CString::new(name).unwrap(),
+            CString::new(INSTANTIATION_TOKEN).unwrap(),
+        );
+        let handle = unsafe {
+            fmi3InstantiateCoSimulation(
+                n.as_ptr(),
+                token.as_ptr(),
+                ptr::null(),
+                fmi3False,
+                fmi3True,
+                fmi3False,
+                fmi3True,
+                ptr::null(),
+                0,
+                environment(name),
+                Some(record),
+                None,
+            )
+        };
+        assert!(!handle.is_null(), "{:?}", messages(name));
+        Fmu {
+            handle,
+            name: name.into(),
+        }
+    }
+
+    /// A Model Exchange instance.
+    pub fn model_exchange(name: &str) -> Fmu {
+        let (n, token) = (
+            CString::new(name).unwrap(),
+            CString::new(INSTANTIATION_TOKEN).unwrap(),
+        );
+        let handle = unsafe {
+            fmi3InstantiateModelExchange(
+                n.as_ptr(),
+                token.as_ptr(),
+                ptr::null(),
+                fmi3False,
+                fmi3True,
+                environment(name),
+                Some(record),
+            )
+        };
+        assert!(!handle.is_null(), "{:?}", messages(name));
+        Fmu {
+            handle,
+            name: name.into(),
+        }
+    }
+
+    pub fn enter_initialization(&self) -> fmi3Status {
+        unsafe { fmi3EnterInitializationMode(self.handle, fmi3False, 0.0, 0.0, fmi3False, 0.0) }
+    }
+
+    pub fn exit_initialization(&self) -> fmi3Status {
+        unsafe { fmi3ExitInitializationMode(self.handle) }
+    }
+
+    /// Initialized: Step Mode (CS) or Event Mode (ME).
+    pub fn initialized(self) -> Fmu {
+        assert_eq!(self.enter_initialization(), fmi3OK);
+        assert_eq!(self.exit_initialization(), fmi3OK);
+        self
+    }
+
+    pub fn set(&self, vr: u32, value: f64) -> fmi3Status {
+        unsafe { fmi3SetFloat64(self.handle, &vr, 1, &value, 1) }
+    }
+
+    pub fn get(&self, vrs: &[u32]) -> Result<Vec<f64>, fmi3Status> {
+        let mut out = vec![0.0; vrs.len()];
+        let s = unsafe {
+            fmi3GetFloat64(
+                self.handle,
+                vrs.as_ptr(),
+                vrs.len(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        };
+        if s == fmi3OK {
+            Ok(out)
+        } else {
+            Err(s)
+        }
+    }
+
+    /// fmi3DoStep; (status, earlyReturn, lastSuccessfulTime).
+    pub fn step(&self, t: f64, h: f64) -> (fmi3Status, bool, f64) {
+        let (mut event, mut terminate, mut early, mut last) = (0, 0, 0, f64::NAN);
+        let s = unsafe {
+            fmi3DoStep(
+                self.handle,
+                t,
+                h,
+                fmi3False,
+                &mut event,
+                &mut terminate,
+                &mut early,
+                &mut last,
+            )
+        };
+        (s, early != 0, last)
+    }
+
+    /// The last message logged, if any.
+    pub fn last_message(&self) -> Option<(fmi3Status, String)> {
+        messages(&self.name).pop()
+    }
+}
