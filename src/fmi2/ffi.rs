@@ -75,6 +75,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         sink: functions.and_then(|f| f.logger).map(Sink::Fmi2),
         environment: functions.map_or(ptr::null_mut(), |f| f.componentEnvironment),
         logging_on: loggingOn != fmi2False,
+        early_return: false,
     };
     let instantiate = || Instance::instantiate(&request).map(Instance::register);
     match catch_unwind(instantiate) {

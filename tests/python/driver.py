@@ -16,6 +16,9 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 #: The packaged FMU (scripts/test.sh sets the variable).
 FMU = pathlib.Path(os.environ.get("SMA_ACTUATOR_FMU", ROOT / "target/fmu/SmaBipennateActuator.fmu"))
 
+#: The FMI 3.0 archive (scripts/test.sh sets the variable).
+FMU3 = pathlib.Path(os.environ.get("SMA_ACTUATOR_FMU3", ROOT / "target/fmu/SmaBipennateActuator-fmi3.fmu"))
+
 #: The command-line program, for the native reference run.
 BIN = pathlib.Path(os.environ.get("SMA_ACTUATOR_BIN", ROOT / "target/release/sma-actuator"))
 

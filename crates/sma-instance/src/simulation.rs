@@ -17,6 +17,8 @@ use sma_model::{Actuator, Branch, EnergyBalance, Inputs, Outputs, Parameters};
 use std::borrow::Cow;
 use std::cmp::Ordering;
 
+mod early;
+pub use early::EARLY_RETURN_TOLERANCE;
 mod exchange;
 mod partials;
 
@@ -580,16 +582,18 @@ impl Simulation {
         let target = self.check_step(t, h)?;
         let a = self.actuator.as_mut().expect("StepComplete has a model");
         let backup = a.clone();
-        let before = a.branch();
-        if let Err(e) = a.advance_to(target - self.start_time) {
+        if let Err(f) = advance(a, target - self.start_time, self.time, target) {
             self.actuator = Some(backup);
-            return Err(Failure::discard(format!(
-                "the step from t = {} s to {} s failed: {e}; the instance stays at t = {} s",
-                Readable(self.time),
-                Readable(target),
-                Readable(self.time)
-            )));
+            return Err(f);
         }
+        self.finish_step(backup, target)
+    }
+
+    /// The end of a step to `target`, the actuator there (`backup`: as it
+    /// was at the step's start, restored if the limits refuse the step).
+    fn finish_step(&mut self, backup: Actuator, target: f64) -> Outcome<StepReport> {
+        let before = backup.branch();
+        let a = self.actuator.as_ref().expect("StepComplete has a model");
         let (y, energy) = a.outputs_and_energy();
         let voltage = a.inputs().voltage;
         let after = a.branch();
@@ -870,4 +874,17 @@ fn check_tolerance(value: f64) -> Result<(), String> {
             "parameter `relative_tolerance`: must lie in [{lo:e}, {hi:e}], got {value:e}"
         ))
     }
+}
+
+/// Integrates `a` to model time `to` (the instance time `target`; the step
+/// starts at instance time `from`): a failure is the step's Discard.
+fn advance(a: &mut Actuator, to: f64, from: f64, target: f64) -> Outcome {
+    a.advance_to(to).map_err(|e| {
+        Failure::discard(format!(
+            "the step from t = {} s to {} s failed: {e}; the instance stays at t = {} s",
+            Readable(from),
+            Readable(target),
+            Readable(from)
+        ))
+    })
 }

@@ -45,6 +45,7 @@ struct Common {
     logging_on: fmi3Boolean,
     environment: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
+    early_return: bool,
 }
 
 /// Instantiates for `interface` (or logs why not); NULL if it fails.
@@ -58,6 +59,7 @@ unsafe fn instantiate(c: &Common, interface: Result<Interface, String>) -> fmi3I
         sink: Some(c.log_message.map_or(Sink::Silent, Sink::Fmi3)),
         environment: c.environment,
         logging_on: flag(c.logging_on),
+        early_return: c.early_return,
     };
     let instantiate = || Instance::instantiate(&request).map(Instance::register);
     match catch_unwind(instantiate) {
@@ -83,12 +85,13 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
         logging_on: loggingOn,
         environment: instanceEnvironment,
         log_message: logMessage,
+        early_return: false,
     };
     instantiate(&common, Ok(Interface::ModelExchange))
 }
 
-/// `earlyReturnAllowed` is accepted: this FMU never returns early
-/// (mightReturnEarlyFromDoStep = "false"). `eventModeUsed` = true and
+/// With `earlyReturnAllowed`, fmi3DoStep returns early at a state limit
+/// (mightReturnEarlyFromDoStep = "true"). `eventModeUsed` = true and
 /// intermediate variables are refused (hasEventMode = "false", no variable
 /// has intermediateUpdate = "true").
 #[no_mangle]
@@ -99,7 +102,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     _visible: fmi3Boolean,
     loggingOn: fmi3Boolean,
     eventModeUsed: fmi3Boolean,
-    _earlyReturnAllowed: fmi3Boolean,
+    earlyReturnAllowed: fmi3Boolean,
     _requiredIntermediateVariables: *const fmi3ValueReference,
     nRequiredIntermediateVariables: size_t,
     instanceEnvironment: fmi3InstanceEnvironment,
@@ -113,6 +116,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         logging_on: loggingOn,
         environment: instanceEnvironment,
         log_message: logMessage,
+        early_return: flag(earlyReturnAllowed),
     };
     let interface = if flag(eventModeUsed) {
         Err("eventModeUsed = true, but this FMU declares hasEventMode = \"false\"".into())

@@ -33,10 +33,12 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
 }
 
 /// fmi3DoStep: the 2.0 step (exactly to t + h; a validity limit as the
-/// `limit_action` parameter says). No early return and no event handling
-/// (mightReturnEarlyFromDoStep and hasEventMode are "false"):
-/// `lastSuccessfulTime` is the instance time, t + h after a completed step,
-/// t after a discarded one (which leaves the FMU as before the call).
+/// `limit_action` parameter says). With `earlyReturnAllowed`, a step that
+/// would cross a state limit returns at the crossing (earlyReturn = true;
+/// with `limit_action` = discard just before it, terminateSimulation =
+/// true). No event handling (hasEventMode = "false"). `lastSuccessfulTime`
+/// is the instance time: where the step ended, or t after a discarded step
+/// (which leaves the FMU as before the call).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3DoStep(
     instance: fmi3Instance,
@@ -53,10 +55,17 @@ pub unsafe extern "C" fn fmi3DoStep(
         let terminate = out(terminateSimulation, "terminateSimulation")?;
         let early = out(earlyReturn, "earlyReturn")?;
         let last = out(lastSuccessfulTime, "lastSuccessfulTime")?;
-        let step = i.do_step(currentCommunicationPoint, communicationStepSize);
-        (*event, *early) = (fmi3False, fmi3False);
-        *terminate = fmi3Boolean::from(Instance::terminated(i));
+        let (t, h) = (currentCommunicationPoint, communicationStepSize);
+        let step = if i.early_return_allowed() {
+            i.do_step_early(t, h)
+        } else {
+            i.do_step(t, h).map(|()| (false, false))
+        };
+        let (returned_early, stop) = *step.as_ref().unwrap_or(&(false, false));
+        *event = fmi3False;
+        *early = returned_early.into();
+        *terminate = (stop || Instance::terminated(i)).into();
         *last = i.time();
-        step
+        step.map(|_| ())
     })
 }

@@ -4,6 +4,7 @@
 //! protocol against the 2.0 FMU's.
 
 mod bad_calls;
+mod early_return;
 mod foreign_pointers;
 mod runs;
 mod state_machine;

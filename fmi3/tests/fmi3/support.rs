@@ -43,6 +43,16 @@ pub fn environment(name: &str) -> fmi3InstanceEnvironment {
     pointer
 }
 
+/// What fmi3DoStep returned.
+#[derive(Debug, PartialEq)]
+pub struct Step {
+    pub status: fmi3Status,
+    pub event_handling_needed: bool,
+    pub terminate_simulation: bool,
+    pub early_return: bool,
+    pub last_successful_time: f64,
+}
+
 /// A live instance, freed when dropped.
 pub struct Fmu {
     pub handle: fmi3Instance,
@@ -56,8 +66,13 @@ impl Drop for Fmu {
 }
 
 impl Fmu {
-    /// A Co-Simulation instance (no event mode, early return allowed).
+    /// A Co-Simulation instance (no event mode, no early return).
     pub fn co_simulation(name: &str) -> Fmu {
+        Self::co_simulation_with(name, false)
+    }
+
+    /// A Co-Simulation instance; `early_return`: earlyReturnAllowed.
+    pub fn co_simulation_with(name: &str, early_return: bool) -> Fmu {
         let (n, token) = (
             CString::new(name).unwrap(),
             CString::new(INSTANTIATION_TOKEN).unwrap(),
@@ -70,7 +85,7 @@ impl Fmu {
                 fmi3False,
                 fmi3True,
                 fmi3False,
-                fmi3True,
+                u8::from(early_return),
                 ptr::null(),
                 0,
                 environment(name),
@@ -148,8 +163,14 @@ impl Fmu {
 
     /// fmi3DoStep; (status, earlyReturn, lastSuccessfulTime).
     pub fn step(&self, t: f64, h: f64) -> (fmi3Status, bool, f64) {
+        let s = self.step_full(t, h);
+        (s.status, s.early_return, s.last_successful_time)
+    }
+
+    /// fmi3DoStep with all its out arguments.
+    pub fn step_full(&self, t: f64, h: f64) -> Step {
         let (mut event, mut terminate, mut early, mut last) = (0, 0, 0, f64::NAN);
-        let s = unsafe {
+        let status = unsafe {
             fmi3DoStep(
                 self.handle,
                 t,
@@ -161,7 +182,17 @@ impl Fmu {
                 &mut last,
             )
         };
-        (s, early != 0, last)
+        Step {
+            status,
+            event_handling_needed: event != 0,
+            terminate_simulation: terminate != 0,
+            early_return: early != 0,
+            last_successful_time: last,
+        }
+    }
+
+    pub fn set_int(&self, vr: u32, value: i32) -> fmi3Status {
+        unsafe { fmi3SetInt32(self.handle, &vr, 1, &value, 1) }
     }
 
     /// The last message logged, if any.

@@ -63,13 +63,13 @@ fn model_exchange(w: &mut W, spec: &Interface) -> io::Result<()> {
 }
 
 /// Co-Simulation as the 2.0 one: variable steps, first output
-/// derivatives; no early return and no event mode declared.
+/// derivatives; early return at a state limit; no event mode declared.
 fn co_simulation(w: &mut W, spec: &Interface) -> io::Result<()> {
     let mut attrs = common_flags(spec);
     attrs.extend([
         ("canHandleVariableCommunicationStepSize", "true".into()),
         ("maxOutputDerivativeOrder", "1".into()),
-        ("mightReturnEarlyFromDoStep", "false".into()),
+        ("mightReturnEarlyFromDoStep", "true".into()),
         ("hasEventMode", "false".into()),
     ]);
     empty(w, "CoSimulation", &attrs)

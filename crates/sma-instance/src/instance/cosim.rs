@@ -27,6 +27,34 @@ impl Instance {
         Ok(())
     }
 
+    /// fmi3DoStep with `earlyReturnAllowed`: as [`Self::do_step`], but a
+    /// step that would cross a state limit ends at the crossing
+    /// (`simulation::early`). Returns (returned early, terminate).
+    pub fn do_step_early(&mut self, t: f64, h: f64) -> Outcome<(bool, bool)> {
+        let step = self.sim.do_step_early(t, h)?;
+        let (before, after) = step.report.branches;
+        let warning = self.sim.voltage_warning();
+        self.warn(warning);
+        self.warn(step.report.warning);
+        let now = self.sim.time;
+        if before != after {
+            self.event(&format!(
+                "fmi3DoStep: transformation branch {before:?} -> {after:?} in the step to t = {now} s"
+            ));
+        }
+        if step.returned_early {
+            self.event(&format!(
+                "fmi3DoStep: returned early at t = {now} s, where a state limit is crossed"
+            ));
+        }
+        Ok((step.returned_early, step.terminate))
+    }
+
+    /// Whether the importer allowed early returns (fmi3InstantiateCoSimulation).
+    pub fn early_return_allowed(&self) -> bool {
+        self.early_return
+    }
+
     /// fmi2SetRealInputDerivatives (first order only), all or nothing. The
     /// derivative of an input holds from the current time until the input's
     /// value is set again (fmi2SetReal), which clears it; in between the

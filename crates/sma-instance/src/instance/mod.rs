@@ -50,6 +50,8 @@ pub struct Instance {
     logger: Logger,
     resource_location: String,
     sim: Simulation,
+    /// fmi3DoStep may return early (the importer allowed it).
+    early_return: bool,
     /// Warnings of the running call, turned into fmi2Warning by [`Instance::run`].
     warnings: Vec<String>,
 }
@@ -69,6 +71,8 @@ pub struct Request<'a> {
     pub sink: Option<Sink>,
     pub environment: *mut libc::c_void,
     pub logging_on: bool,
+    /// FMI 3.0 `earlyReturnAllowed` (false for 2.0).
+    pub early_return: bool,
 }
 
 impl Instance {
@@ -100,6 +104,7 @@ impl Instance {
             logger,
             resource_location: resource_location.unwrap_or_default(),
             sim: Simulation::start_as(interface),
+            early_return: r.early_return,
             warnings: Vec::new(),
         };
         instance.event(&format!("fmi2Instantiate: instance `{name}` created"));
