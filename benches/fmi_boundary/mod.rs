@@ -73,7 +73,7 @@ fn rust_instance(functions: &fmi2CallbackFunctions) -> Instance {
         sink: functions.logger.map(Sink::Fmi2),
         environment: functions.componentEnvironment,
         logging_on: false,
-        early_return: false,
+        handles: sma_instance::Handles::default(),
     };
     let mut i = Instance::instantiate(&request).expect("instantiates");
     assert_eq!(

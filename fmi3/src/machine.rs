@@ -11,9 +11,10 @@
 //!   as before the call" (no StepFailed, which stays unused, as do
 //!   StepInProgress and StepCanceled).
 //!
-//! This FMU has no structural parameters, clocks or Scheduled Execution,
-//! and (for now) no Event Mode in Co-Simulation: the functions of those
-//! are exported, checked as any other, and refuse with a message.
+//! This FMU has no structural parameters, clocks or Scheduled Execution:
+//! the functions of those are exported, checked as any other, and refuse
+//! with a message. Co-Simulation has Event Mode when the importer uses it
+//! (eventModeUsed): fmi3EnterEventMode from Step Mode, fmi3EnterStepMode back.
 
 use sma_instance::machine::{Flavour, Function, Interface, Mode};
 use std::borrow::Cow;
@@ -96,7 +97,7 @@ fmi3_functions! {
     SetDebugLogging: Both, SETTABLE;
     EnterInitializationMode: Both, I;
     ExitInitializationMode: Both, INIT;
-    EnterEventMode: ModelExchange, CTM;
+    EnterEventMode: Both, CTM | SM;
     Terminate: Both, INITIALIZED;
     Reset: Both, SETTABLE;
     GetFloat32: Both, READABLE;

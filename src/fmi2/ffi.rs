@@ -17,6 +17,7 @@ use sma_instance::glue::{c_str, guard, null, out, slice, slice_mut};
 use sma_instance::instance::{Instance, Request};
 use sma_instance::logger::Sink;
 use sma_instance::machine::Interface;
+use sma_instance::Handles;
 use std::ffi::CStr;
 use std::panic::catch_unwind;
 use std::ptr;
@@ -75,7 +76,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         sink: functions.and_then(|f| f.logger).map(Sink::Fmi2),
         environment: functions.map_or(ptr::null_mut(), |f| f.componentEnvironment),
         logging_on: loggingOn != fmi2False,
-        early_return: false,
+        handles: Handles::default(),
     };
     let instantiate = || Instance::instantiate(&request).map(Instance::register);
     match catch_unwind(instantiate) {

@@ -76,3 +76,20 @@ def test_an_early_return_is_sampled_at_the_limit(fmu3):
     before = result[result["time"] < t]
     assert (before["wire_temperature"] < limit).all()
     assert result["time"][-1] == 10.0, "the run went on after the early return"
+
+
+def test_event_mode_returns_at_the_switches_and_keeps_the_figures(fmu3):
+    """fmpy with use_event_mode and early_return_allowed: the run stops at
+    every branch switch (samples off the 0.01 s grid) and its per-cycle
+    figures are the 2.0 run's to 1e-6."""
+    two = run(str(driver.FMU), "CoSimulation")
+    three = run(fmu3, "CoSimulation", early_return_allowed=True, use_event_mode=True)
+    k = three["time"] / 0.01
+    on_grid = np.isclose(k, np.round(k), rtol=0, atol=1e-6)
+    assert (~on_grid).sum() >= 6, three["time"][~on_grid]
+    grid = three[on_grid]
+    # fmpy records an input event's instant twice (before and after it).
+    assert len(np.unique(np.round(grid["time"] / 0.01))) == 5001
+    ref, got = figures(two), figures(grid)
+    for key, value in ref.items():
+        assert abs(got[key] - value) <= 1e-6 * abs(value), (key, value, got[key])

@@ -163,9 +163,9 @@ fn consistent(sim: &Simulation) -> bool {
     match sim.mode {
         Mode::Instantiated | Mode::InitializationMode => sim.actuator.is_none(),
         Mode::StepComplete | Mode::StepFailed => sim.actuator.is_some() && sim.exchange.is_none(),
-        Mode::EventMode | Mode::ContinuousTimeMode => {
-            sim.actuator.is_some() && sim.exchange.is_some()
-        }
+        // Event Mode is Co-Simulation's too (FMI 3.0, eventModeUsed).
+        Mode::EventMode => sim.actuator.is_some(),
+        Mode::ContinuousTimeMode => sim.actuator.is_some() && sim.exchange.is_some(),
         Mode::Terminated => sim.actuator.is_some(),
         Mode::Error => true,
         Mode::StepInProgress | Mode::StepCanceled | Mode::Fatal => false,

@@ -30,5 +30,5 @@ pub mod variables;
 
 pub use machine::{Flavour, Function, Interface, Mode};
 pub use settings::TOLERANCE_RANGE;
-pub use simulation::EARLY_RETURN_TOLERANCE;
+pub use simulation::{Handles, EARLY_RETURN_TOLERANCE};
 pub use variables::{GUID, INSTANTIATION_TOKEN, MODEL_IDENTIFIER};

@@ -18,7 +18,7 @@ use std::borrow::Cow;
 use std::cmp::Ordering;
 
 mod early;
-pub use early::EARLY_RETURN_TOLERANCE;
+pub use early::{Handles, EARLY_RETURN_TOLERANCE};
 mod exchange;
 mod partials;
 
@@ -879,12 +879,15 @@ fn check_tolerance(value: f64) -> Result<(), String> {
 /// Integrates `a` to model time `to` (the instance time `target`; the step
 /// starts at instance time `from`): a failure is the step's Discard.
 fn advance(a: &mut Actuator, to: f64, from: f64, target: f64) -> Outcome {
-    a.advance_to(to).map_err(|e| {
-        Failure::discard(format!(
-            "the step from t = {} s to {} s failed: {e}; the instance stays at t = {} s",
-            Readable(from),
-            Readable(target),
-            Readable(from)
-        ))
-    })
+    a.advance_to(to).map_err(|e| step_failure(from, target, e))
+}
+
+/// The Discard of a step from `from` to `target` the model failed.
+fn step_failure(from: f64, target: f64, e: impl std::fmt::Display) -> Failure {
+    Failure::discard(format!(
+        "the step from t = {} s to {} s failed: {e}; the instance stays at t = {} s",
+        Readable(from),
+        Readable(target),
+        Readable(from)
+    ))
 }

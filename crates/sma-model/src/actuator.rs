@@ -310,6 +310,44 @@ impl Actuator {
         Ok(())
     }
 
+    /// Integrates towards `t_end` and stops right after the first branch
+    /// switch on the way (returns true; the time is the switch's, located
+    /// by the solver's event search), else lands exactly on `t_end`
+    /// (false). For an importer that handles the switches as events (FMI
+    /// 3.0 Event Mode in Co-Simulation); never integrates ahead, so its
+    /// points are step ends.
+    pub fn advance_to_switch(&mut self, t_end: f64) -> Result<bool, ModelError> {
+        if !(t_end > self.time) || !t_end.is_finite() {
+            return Err(ModelError::Time {
+                now: self.time,
+                requested: t_end,
+            });
+        }
+        // A point served from inside a step of the solver: go on from that
+        // step's start, as a plain `integrate` must (no switch lies between).
+        if let Some((t0, y0)) = self.solver.served_from(self.time, &self.state) {
+            (self.time, self.state) = (t0, y0);
+        }
+        let mut events = 0;
+        loop {
+            let (sys, t, y) = (&self.model, &mut self.time, &mut self.state);
+            let outcome = self.solver.integrate(sys, t, y, t_end);
+            match outcome.map_err(|e| self.solver_error(e))? {
+                Outcome::Reached => return Ok(false),
+                Outcome::Event { index } => {
+                    events += 1;
+                    if events > MAX_SWITCHES {
+                        return Err(ModelError::Chattering { t: self.time });
+                    }
+                    if self.switch_at(index)? {
+                        self.steady = false;
+                        return Ok(true);
+                    }
+                }
+            }
+        }
+    }
+
     /// The solver's calls to `t_end` (`ahead`: `integrate_ahead`, else
     /// `integrate`), with the branch switched at every event on the way.
     fn advance_with(&mut self, t_end: f64, ahead: bool) -> Result<(), ModelError> {

@@ -11,6 +11,7 @@ use sma_instance::instance::{Instance, Request};
 use sma_instance::logger::Sink;
 use sma_instance::machine::Interface;
 use sma_instance::outcome::Failure;
+use sma_instance::Handles;
 use std::ffi::CStr;
 use std::panic::catch_unwind;
 use std::ptr;
@@ -45,7 +46,7 @@ struct Common {
     logging_on: fmi3Boolean,
     environment: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
-    early_return: bool,
+    handles: Handles,
 }
 
 /// Instantiates for `interface` (or logs why not); NULL if it fails.
@@ -59,7 +60,7 @@ unsafe fn instantiate(c: &Common, interface: Result<Interface, String>) -> fmi3I
         sink: Some(c.log_message.map_or(Sink::Silent, Sink::Fmi3)),
         environment: c.environment,
         logging_on: flag(c.logging_on),
-        early_return: c.early_return,
+        handles: c.handles,
     };
     let instantiate = || Instance::instantiate(&request).map(Instance::register);
     match catch_unwind(instantiate) {
@@ -85,15 +86,15 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
         logging_on: loggingOn,
         environment: instanceEnvironment,
         log_message: logMessage,
-        early_return: false,
+        handles: Handles::default(),
     };
     instantiate(&common, Ok(Interface::ModelExchange))
 }
 
 /// With `earlyReturnAllowed`, fmi3DoStep returns early at a state limit
-/// (mightReturnEarlyFromDoStep = "true"). `eventModeUsed` = true and
-/// intermediate variables are refused (hasEventMode = "false", no variable
-/// has intermediateUpdate = "true").
+/// (mightReturnEarlyFromDoStep = "true"); with `eventModeUsed` too, at a
+/// branch switch, and both are events (hasEventMode = "true"). Intermediate
+/// variables are refused (no variable has intermediateUpdate = "true").
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     instanceName: fmi3String,
@@ -116,11 +117,12 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         logging_on: loggingOn,
         environment: instanceEnvironment,
         log_message: logMessage,
-        early_return: flag(earlyReturnAllowed),
+        handles: Handles {
+            early_return: flag(earlyReturnAllowed),
+            events: flag(eventModeUsed),
+        },
     };
-    let interface = if flag(eventModeUsed) {
-        Err("eventModeUsed = true, but this FMU declares hasEventMode = \"false\"".into())
-    } else if nRequiredIntermediateVariables > 0 {
+    let interface = if nRequiredIntermediateVariables > 0 {
         Err(format!(
             "{nRequiredIntermediateVariables} requiredIntermediateVariables, but no variable of \
              this FMU has intermediateUpdate = \"true\""

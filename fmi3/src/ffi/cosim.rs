@@ -1,5 +1,5 @@
-//! The Co-Simulation functions: stepping and output derivatives. Without
-//! Event Mode (hasEventMode = "false") fmi3EnterStepMode is never allowed.
+//! The Co-Simulation functions: stepping (with early return and events, if
+//! the importer handles them), output derivatives, back to Step Mode.
 
 use crate::machine::Call;
 use crate::types::*;
@@ -7,12 +7,12 @@ use crate::values::scalars;
 use libc::size_t;
 use sma_instance::glue::{guard, out, slice, slice_mut};
 use sma_instance::instance::Instance;
+use sma_instance::Handles;
 
-/// Allowed only in Event Mode, which a Co-Simulation instance of this FMU
-/// never enters: always the wrong-state error.
+/// From Event Mode (eventModeUsed) back to stepping.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status {
-    guard(instance, Call::EnterStepMode, |_| Ok(()))
+    guard(instance, Call::EnterStepMode, |i| i.enter_step_mode())
 }
 
 #[no_mangle]
@@ -36,7 +36,9 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
 /// `limit_action` parameter says). With `earlyReturnAllowed`, a step that
 /// would cross a state limit returns at the crossing (earlyReturn = true;
 /// with `limit_action` = discard just before it, terminateSimulation =
-/// true). No event handling (hasEventMode = "false"). `lastSuccessfulTime`
+/// true); with `eventModeUsed` too, at a branch switch, and
+/// eventHandlingNeeded says there is an event at the step's end (without
+/// early return: that one happened in the step). `lastSuccessfulTime`
 /// is the instance time: where the step ended, or t after a discarded step
 /// (which leaves the FMU as before the call).
 #[no_mangle]
@@ -56,13 +58,13 @@ pub unsafe extern "C" fn fmi3DoStep(
         let early = out(earlyReturn, "earlyReturn")?;
         let last = out(lastSuccessfulTime, "lastSuccessfulTime")?;
         let (t, h) = (currentCommunicationPoint, communicationStepSize);
-        let step = if i.early_return_allowed() {
-            i.do_step_early(t, h)
+        let step = if i.handles() == Handles::default() {
+            i.do_step(t, h).map(|()| (false, false, false))
         } else {
-            i.do_step(t, h).map(|()| (false, false))
+            i.do_step_handling(t, h)
         };
-        let (returned_early, stop) = *step.as_ref().unwrap_or(&(false, false));
-        *event = fmi3False;
+        let (returned_early, stop, events) = *step.as_ref().unwrap_or(&(false, false, false));
+        *event = events.into();
         *early = returned_early.into();
         *terminate = (stop || Instance::terminated(i)).into();
         *last = i.time();

@@ -1,16 +1,20 @@
-//! The Model Exchange functions (FMI 3.0, chapter 3), and the discrete
-//! state functions of Event Mode. The same states, indicators (with their
-//! hysteresis) and events as the 2.0 Model Exchange.
+//! The Model Exchange functions (FMI 3.0, chapter 3), and those of Event
+//! Mode, which Co-Simulation has too (eventModeUsed). The same states,
+//! indicators (with their hysteresis) and events as the 2.0 Model Exchange.
 
 use crate::machine::Call;
 use crate::types::*;
 use libc::size_t;
 use sma_instance::glue::{guard, out, slice, slice_mut};
+use sma_instance::machine::Interface;
 use sma_instance::variables::{NUMBER_OF_EVENT_INDICATORS, STATES};
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
-    guard(instance, Call::EnterEventMode, |i| i.enter_event_mode())
+    guard(instance, Call::EnterEventMode, |i| match i.interface() {
+        Interface::ModelExchange => i.enter_event_mode(),
+        Interface::CoSimulation => i.enter_event_mode_cs(),
+    })
 }
 
 /// No clocks: there is nothing to evaluate.
@@ -44,7 +48,10 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
         )?;
         let time_defined = out(nextEventTimeDefined, "nextEventTimeDefined")?;
         let time = out(nextEventTime, "nextEventTime")?;
-        let e = i.new_discrete_states()?;
+        let e = match i.interface() {
+            Interface::ModelExchange => i.new_discrete_states()?,
+            Interface::CoSimulation => i.update_discrete_states_cs()?,
+        };
         *again = e.new_discrete_states_needed.into();
         *terminate = e.terminate_simulation.into();
         *nominals = e.nominals_changed.into();

@@ -48,12 +48,6 @@ fn instantiation_refuses_what_this_fmu_cannot_be() {
         m.contains("instantiationToken {not-ours} is not this FMU's instantiationToken"),
         "{m}"
     );
-    let (h, m) = instantiate_cs("bad-event-mode", INSTANTIATION_TOKEN, true, 0);
-    assert!(h.is_null());
-    assert!(
-        m.contains("eventModeUsed = true") && m.contains("hasEventMode"),
-        "{m}"
-    );
     let (h, m) = instantiate_cs("bad-intermediate", INSTANTIATION_TOKEN, false, 2);
     assert!(h.is_null());
     assert!(m.contains("2 requiredIntermediateVariables"), "{m}");
@@ -79,6 +73,17 @@ fn instantiation_refuses_what_this_fmu_cannot_be() {
     let (status, m) = messages("bad-se").pop().unwrap();
     assert_eq!(status, fmi3Error);
     assert!(m.contains("no Scheduled Execution"), "{m}");
+}
+
+#[test]
+fn event_mode_only_where_the_importer_said_it_uses_it() {
+    let f = Fmu::co_simulation("no-event-mode").initialized();
+    assert_eq!(unsafe { fmi3EnterEventMode(f.handle) }, fmi3Error);
+    let (_, m) = f.last_message().unwrap();
+    assert!(m.contains("eventModeUsed = false at instantiation"), "{m}");
+    let (h, _) = instantiate_cs("event-mode", INSTANTIATION_TOKEN, true, 0);
+    assert!(!h.is_null(), "hasEventMode = true");
+    unsafe { fmi3FreeInstance(h) };
 }
 
 #[test]

@@ -29,7 +29,8 @@ fn temperature(f: &Fmu) -> f64 {
 /// The wire temperature after one plain step from 0 to `t`.
 fn plain_step_to(t: f64) -> f64 {
     let f = heating("early-plain", false, 1);
-    assert!(matches!(f.step(0.0, t).0, fmi3OK | fmi3Warning));
+    let status = f.step(0.0, t).0;
+    assert!(status == fmi3OK || status == fmi3Warning, "{status}");
     temperature(&f)
 }
 

@@ -5,6 +5,7 @@
 
 mod bad_calls;
 mod early_return;
+mod events;
 mod foreign_pointers;
 mod runs;
 mod state_machine;

@@ -26,6 +26,8 @@ const EVALUABLE: &[&str] = &[INIT, EM, CTM, T, E];
 enum Kind {
     Both,
     Cs,
+    /// Co-Simulation with eventModeUsed (and earlyReturnAllowed).
+    CsEvents,
     Me,
 }
 
@@ -130,7 +132,7 @@ fn table() -> Vec<(&'static str, Kind, &'static [&'static str], Caller)> {
             let (mut enter, mut terminate) = (0, 0);
             fmi3CompletedIntegratorStep(f.handle, fmi3True, &mut enter, &mut terminate)
         }),
-        ("EnterEventMode", Me, &[CTM], |f| unsafe {
+        ("EnterEventMode", Both, &[SM, CTM], |f| unsafe {
             fmi3EnterEventMode(f.handle)
         }),
         ("GetNumberOfContinuousStates", Me, ALL, |f| unsafe {
@@ -150,10 +152,17 @@ fn update_discrete_states(f: &Fmu) -> fmi3Status {
 fn in_state(kind: Kind, state: &str, name: &str) -> Option<Fmu> {
     let fresh = || match kind {
         Kind::Me => Fmu::model_exchange(name),
+        Kind::CsEvents => Fmu::co_simulation_handling(name, true, true),
         _ => Fmu::co_simulation(name),
     };
     let f = match (state, kind) {
         (I, _) => fresh(),
+        (EM, Kind::CsEvents) => fresh().initialized(),
+        (SM, Kind::CsEvents) => {
+            let f = fresh().initialized();
+            assert_eq!(unsafe { fmi3EnterStepMode(f.handle) }, fmi3OK);
+            f
+        }
         (INIT, _) => {
             let f = fresh();
             assert_eq!(f.enter_initialization(), fmi3OK);
@@ -183,7 +192,8 @@ fn in_state(kind: Kind, state: &str, name: &str) -> Option<Fmu> {
 fn check(kind: Kind, label: &str) {
     let mut checked = 0;
     for (function, of, allowed, call) in table() {
-        if of != Kind::Both && of != kind {
+        let cs = matches!(kind, Kind::Cs | Kind::CsEvents);
+        if of != Kind::Both && of != kind && !(of == Kind::Cs && cs) {
             continue;
         }
         for state in ALL {
@@ -214,6 +224,11 @@ fn check(kind: Kind, label: &str) {
 #[test]
 fn co_simulation_follows_the_3_0_state_machine() {
     check(Kind::Cs, "cs");
+}
+
+#[test]
+fn co_simulation_with_event_mode_follows_the_3_0_state_machine() {
+    check(Kind::CsEvents, "cse");
 }
 
 #[test]

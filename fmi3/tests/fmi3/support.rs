@@ -68,11 +68,17 @@ impl Drop for Fmu {
 impl Fmu {
     /// A Co-Simulation instance (no event mode, no early return).
     pub fn co_simulation(name: &str) -> Fmu {
-        Self::co_simulation_with(name, false)
+        Self::co_simulation_handling(name, false, false)
     }
 
     /// A Co-Simulation instance; `early_return`: earlyReturnAllowed.
     pub fn co_simulation_with(name: &str, early_return: bool) -> Fmu {
+        Self::co_simulation_handling(name, early_return, false)
+    }
+
+    /// A Co-Simulation instance with earlyReturnAllowed = `early_return`
+    /// and eventModeUsed = `events`.
+    pub fn co_simulation_handling(name: &str, early_return: bool, events: bool) -> Fmu {
         let (n, token) = (
             CString::new(name).unwrap(),
             CString::new(INSTANTIATION_TOKEN).unwrap(),
@@ -84,7 +90,7 @@ impl Fmu {
                 ptr::null(),
                 fmi3False,
                 fmi3True,
-                fmi3False,
+                u8::from(events),
                 u8::from(early_return),
                 ptr::null(),
                 0,

@@ -63,14 +63,15 @@ fn model_exchange(w: &mut W, spec: &Interface) -> io::Result<()> {
 }
 
 /// Co-Simulation as the 2.0 one: variable steps, first output
-/// derivatives; early return at a state limit; no event mode declared.
+/// derivatives; early return at a state limit (and, with Event Mode, at a
+/// branch switch), the switches and limits as events.
 fn co_simulation(w: &mut W, spec: &Interface) -> io::Result<()> {
     let mut attrs = common_flags(spec);
     attrs.extend([
         ("canHandleVariableCommunicationStepSize", "true".into()),
         ("maxOutputDerivativeOrder", "1".into()),
         ("mightReturnEarlyFromDoStep", "true".into()),
-        ("hasEventMode", "false".into()),
+        ("hasEventMode", "true".into()),
     ]);
     empty(w, "CoSimulation", &attrs)
 }

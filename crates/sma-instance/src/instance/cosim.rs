@@ -3,8 +3,11 @@
 //! [`instance`](super), so it uses the instance's private helpers; the
 //! Model Exchange module (`model_exchange`) sits beside it the same way.
 
+use super::model_exchange::EventInfo;
 use super::{finite, resolve, Instance};
-use crate::outcome::Outcome;
+use crate::machine::Mode;
+use crate::outcome::{Failure, Outcome};
+use crate::simulation::Handles;
 use crate::types::ValueReference;
 
 impl Instance {
@@ -27,11 +30,11 @@ impl Instance {
         Ok(())
     }
 
-    /// fmi3DoStep with `earlyReturnAllowed`: as [`Self::do_step`], but a
-    /// step that would cross a state limit ends at the crossing
-    /// (`simulation::early`). Returns (returned early, terminate).
-    pub fn do_step_early(&mut self, t: f64, h: f64) -> Outcome<(bool, bool)> {
-        let step = self.sim.do_step_early(t, h)?;
+    /// fmi3DoStep: as [`Self::do_step`], for an importer that handles
+    /// early returns and events (`simulation::early`). Returns (returned
+    /// early, terminate, event handling needed).
+    pub fn do_step_handling(&mut self, t: f64, h: f64) -> Outcome<(bool, bool, bool)> {
+        let step = self.sim.do_step_handling(t, h, self.handles)?;
         let (before, after) = step.report.branches;
         let warning = self.sim.voltage_warning();
         self.warn(warning);
@@ -43,16 +46,42 @@ impl Instance {
             ));
         }
         if step.returned_early {
-            self.event(&format!(
-                "fmi3DoStep: returned early at t = {now} s, where a state limit is crossed"
-            ));
+            self.event(&format!("fmi3DoStep: returned early at t = {now} s"));
         }
-        Ok((step.returned_early, step.terminate))
+        Ok((step.returned_early, step.terminate, step.event))
     }
 
-    /// Whether the importer allowed early returns (fmi3InstantiateCoSimulation).
-    pub fn early_return_allowed(&self) -> bool {
-        self.early_return
+    /// What the importer handles (fmi3InstantiateCoSimulation).
+    pub fn handles(&self) -> Handles {
+        self.handles
+    }
+
+    /// fmi3EnterEventMode in Co-Simulation: only for an importer that
+    /// said it uses Event Mode.
+    pub fn enter_event_mode_cs(&mut self) -> Outcome {
+        if !self.handles.events {
+            return Err(Failure::error(
+                "eventModeUsed = false at instantiation: this instance has no Event Mode",
+            ));
+        }
+        self.sim.mode = Mode::EventMode;
+        Ok(())
+    }
+
+    /// fmi3UpdateDiscreteStates in Co-Simulation: the step that returned
+    /// at the event handled it (the branch switched as the solver located
+    /// it, the limit as `limit_action` says), so nothing changes here.
+    pub fn update_discrete_states_cs(&mut self) -> Outcome<EventInfo> {
+        Ok(EventInfo {
+            terminate_simulation: self.sim.terminated,
+            ..EventInfo::default()
+        })
+    }
+
+    /// fmi3EnterStepMode.
+    pub fn enter_step_mode(&mut self) -> Outcome {
+        self.sim.mode = Mode::StepComplete;
+        Ok(())
     }
 
     /// fmi2SetRealInputDerivatives (first order only), all or nothing. The

@@ -24,7 +24,7 @@ use super::logger::{Category, Logger};
 use super::machine::{mode_names, Flavour, Function, Interface, Mode};
 use super::outcome::{Failure, Outcome};
 use super::registry::{try_lock, Registry};
-use super::simulation::Simulation;
+use super::simulation::{Handles, Simulation};
 use super::small::Small;
 use super::types::*;
 use super::variables::Var;
@@ -50,8 +50,9 @@ pub struct Instance {
     logger: Logger,
     resource_location: String,
     sim: Simulation,
-    /// fmi3DoStep may return early (the importer allowed it).
-    early_return: bool,
+    /// What the importer handles (FMI 3.0 Co-Simulation: early returns,
+    /// events); nothing for 2.0.
+    handles: Handles,
     /// Warnings of the running call, turned into fmi2Warning by [`Instance::run`].
     warnings: Vec<String>,
 }
@@ -71,8 +72,8 @@ pub struct Request<'a> {
     pub sink: Option<Sink>,
     pub environment: *mut libc::c_void,
     pub logging_on: bool,
-    /// FMI 3.0 `earlyReturnAllowed` (false for 2.0).
-    pub early_return: bool,
+    /// FMI 3.0 `earlyReturnAllowed` and `eventModeUsed` (neither for 2.0).
+    pub handles: Handles,
 }
 
 impl Instance {
@@ -104,7 +105,7 @@ impl Instance {
             logger,
             resource_location: resource_location.unwrap_or_default(),
             sim: Simulation::start_as(interface),
-            early_return: r.early_return,
+            handles: r.handles,
             warnings: Vec::new(),
         };
         instance.event(&format!("fmi2Instantiate: instance `{name}` created"));
@@ -275,8 +276,8 @@ impl Instance {
         let warning = self.sim.voltage_warning();
         self.warn(warning);
         self.sim.mode = match self.interface() {
-            Interface::CoSimulation => Mode::StepComplete,
-            Interface::ModelExchange => Mode::EventMode,
+            Interface::CoSimulation if !self.handles.events => Mode::StepComplete,
+            _ => Mode::EventMode,
         };
         self.event(&format!(
             "fmi2ExitInitializationMode: ready at t = {} s",
