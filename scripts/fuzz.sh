@@ -25,3 +25,10 @@ start=$(date +%s)
 # --workspace: the features of scripts/test.sh's build, whose artefacts it reuses.
 cargo test --workspace --profile fast-release --test hardening_sequences random_call_sequences -- --nocapture --test-threads=1
 echo "fuzz: $n sequences in $(( $(date +%s) - start )) s (build included)"
+
+# The FMI 3.0 functions: random sequences against the 3.0 state machine
+# (fmi3/tests/fmi3/sequences.rs), as many.
+start=$(date +%s)
+SMA_FUZZ3_CASES="$n" SMA_FUZZ3_SEED="${2:-3}" cargo test --profile fast-release -p sma-actuator-fmi3 \
+    --test fmi3 sequences -- --nocapture --test-threads=1
+echo "fuzz: $n FMI 3.0 sequences in $(( $(date +%s) - start )) s (build included)"

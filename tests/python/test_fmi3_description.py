@@ -1,8 +1,9 @@
 """The FMI 3.0 modelDescription.xml, written from the same
-modelDescription/variables.toml as the 2.0 one (the FMI 3.0 binary is not
-built yet): valid against fmpy's FMI 3.0 schema, no problem by fmpy's
-checks (variable names, model structure), and the same variables as the
-2.0 archive: names, value references, units, descriptions, start values.
+modelDescription/variables.toml as the 2.0 one (and carried by
+SmaBipennateActuator-fmi3.fmu): valid against fmpy's FMI 3.0 schema, no
+problem by fmpy's checks (variable names, model structure), and the same
+variables as the 2.0 archive: names, value references, units, descriptions,
+start values.
 
 scripts/test.sh writes it (`cargo run -p sma-codegen --example
 fmi3_description`) and passes its path as SMA_FMI3_DESCRIPTION; without it

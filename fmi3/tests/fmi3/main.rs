@@ -8,5 +8,6 @@ mod early_return;
 mod events;
 mod foreign_pointers;
 mod runs;
+mod sequences;
 mod state_machine;
 mod support;

@@ -10,20 +10,20 @@ use sma_actuator_fmi3::ffi::*;
 use sma_actuator_fmi3::types::*;
 use std::ptr;
 
-const I: &str = "Instantiated";
-const INIT: &str = "InitializationMode";
-const SM: &str = "StepMode";
-const EM: &str = "EventMode";
-const CTM: &str = "ContinuousTimeMode";
-const T: &str = "Terminated";
+pub const I: &str = "Instantiated";
+pub const INIT: &str = "InitializationMode";
+pub const SM: &str = "StepMode";
+pub const EM: &str = "EventMode";
+pub const CTM: &str = "ContinuousTimeMode";
+pub const T: &str = "Terminated";
 /// After a call returned fmi3Error: Terminated, says the standard.
-const E: &str = "Terminated (after an error)";
+pub const E: &str = "Terminated (after an error)";
 
 const ALL: &[&str] = &[I, INIT, SM, EM, CTM, T, E];
 const EVALUABLE: &[&str] = &[INIT, EM, CTM, T, E];
 
 #[derive(Clone, Copy, PartialEq)]
-enum Kind {
+pub enum Kind {
     Both,
     Cs,
     /// Co-Simulation with eventModeUsed (and earlyReturnAllowed).
@@ -31,10 +31,10 @@ enum Kind {
     Me,
 }
 
-type Caller = fn(&Fmu) -> fmi3Status;
+pub type Caller = fn(&Fmu) -> fmi3Status;
 
 /// (function, its interface, where the standard allows it, a valid call).
-fn table() -> Vec<(&'static str, Kind, &'static [&'static str], Caller)> {
+pub fn table() -> Vec<(&'static str, Kind, &'static [&'static str], Caller)> {
     use Kind::*;
     vec![
         ("SetDebugLogging", Both, ALL, |f| unsafe {
@@ -149,7 +149,7 @@ fn update_discrete_states(f: &Fmu) -> fmi3Status {
 
 /// A fresh instance of `kind` in `state`, or `None` if that interface has
 /// no such state.
-fn in_state(kind: Kind, state: &str, name: &str) -> Option<Fmu> {
+pub fn in_state(kind: Kind, state: &str, name: &str) -> Option<Fmu> {
     let fresh = || match kind {
         Kind::Me => Fmu::model_exchange(name),
         Kind::CsEvents => Fmu::co_simulation_handling(name, true, true),

@@ -4,13 +4,14 @@
 use sma_actuator_fmi3::ffi::*;
 use sma_actuator_fmi3::types::*;
 use sma_actuator_fmi3::INSTANTIATION_TOKEN;
+use std::collections::BTreeMap;
 use std::ffi::{CStr, CString};
 use std::ptr;
 use std::sync::Mutex;
 
-/// Log lines (instance name, status, message); the tests run in parallel,
-/// so each names its instances.
-static LOG: Mutex<Vec<(String, fmi3Status, String)>> = Mutex::new(Vec::new());
+/// Log lines (status, message) by instance name; the tests run in
+/// parallel, so each names its instances.
+static LOG: Mutex<BTreeMap<String, Vec<(fmi3Status, String)>>> = Mutex::new(BTreeMap::new());
 
 /// The logger: the environment is the instance's name (a leaked CString).
 pub unsafe extern "C" fn record(
@@ -21,14 +22,13 @@ pub unsafe extern "C" fn record(
 ) {
     let text = |p: *const libc::c_char| CStr::from_ptr(p).to_string_lossy().into_owned();
     let name = text(environment.cast());
-    LOG.lock().unwrap().push((name, status, text(message)));
+    let line = (status, text(message));
+    LOG.lock().unwrap().entry(name).or_default().push(line);
 }
 
 /// The messages logged for the instance `name`.
 pub fn messages(name: &str) -> Vec<(fmi3Status, String)> {
-    let log = LOG.lock().unwrap();
-    let mine = log.iter().filter(|l| l.0 == name);
-    mine.map(|l| (l.1, l.2.clone())).collect()
+    LOG.lock().unwrap().get(name).cloned().unwrap_or_default()
 }
 
 /// The names handed out as environments (kept, so valgrind sees no leak).

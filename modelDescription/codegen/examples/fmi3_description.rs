@@ -1,8 +1,9 @@
 //! Writes the FMI 3.0 `modelDescription.xml` of the interface
 //! (`modelDescription/variables.toml`) to the file given:
 //! `cargo run -p sma-codegen --example fmi3_description -- OUT.xml`.
-//! The FMI 3.0 binary is not built yet; this is its description, checked
-//! against the FMI 3.0 schema by tests/python/test_fmi3_description.py.
+//! The same text the FMI 3.0 binary's build script writes into
+//! `SmaBipennateActuator-fmi3.fmu` (fmi3/build.rs), checked against the
+//! FMI 3.0 schema by tests/python/test_fmi3_description.py.
 
 use std::path::Path;
 
