@@ -21,6 +21,15 @@ our own importer: scripts/run-paper.sh checks it).
   closer than at h = 1e-3 s (first order gives 10x; an error that did not
   shrink with h, i.e. a wrong derivative or event handling, would give ~1x).
 
+Both archives: the FMI 2.0 one as it is; the FMI 3.0 one through a copy
+whose description fmi-schema 0.8.0 (the `fmi` crate's parser, the newest
+on crates.io) can read: it knows no `unit`, `displayUnit` or `nominal` on a
+Float64 variable and spells BaseUnit's `A` and `K` in lower case, contrary
+to fmi3Variable.xsd and fmi3Unit.xsd, and refuses the real description
+(which fmpy validates against the XSD: tests/python/test_fmi3.py). The copy
+drops those attributes and nothing else, so what fmi-sim checks here is the
+3.0 binary.
+
 Run by scripts/test.sh's own step with SMA_FMI_SIM naming the binary
 (.ci/run installs it); the plain `pytest tests/python` does not collect this
 file (its name does not start with test_). `pytest -s` prints the table.
@@ -29,7 +38,9 @@ file (its name does not start with test_). `pytest -s` prints the table.
 import csv
 import os
 import pathlib
+import re
 import subprocess
+import zipfile
 
 import numpy as np
 import pytest
@@ -56,6 +67,33 @@ def fmi_sim():
     return path
 
 
+def fmi_schema_subset(xml):
+    """The FMI 3.0 description as fmi-schema 0.8.0 reads it (module doc)."""
+    def float64(m):
+        return re.sub(r' (unit|displayUnit|nominal)="[^"]*"', "", m.group(0))
+    def base_unit(m):
+        return m.group(0).replace(' A="', ' a="').replace(' K="', ' k="')
+    xml = re.sub(r"<Float64 [^>]*>", float64, xml)
+    return re.sub(r"<BaseUnit [^>]*>", base_unit, xml)
+
+
+@pytest.fixture(scope="module", params=["2.0", "3.0"])
+def fmu(request, tmp_path_factory):
+    """The archive of each FMI version as fmi-sim can load it."""
+    if request.param == "2.0":
+        return driver.FMU
+    if not driver.FMU3.is_file():
+        pytest.fail(f"{driver.FMU3} is missing")
+    copy = tmp_path_factory.mktemp("fmi3") / "SmaBipennateActuator-fmi3.fmu"
+    with zipfile.ZipFile(driver.FMU3) as src, zipfile.ZipFile(copy, "w", zipfile.ZIP_DEFLATED) as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if item.filename == "modelDescription.xml":
+                data = fmi_schema_subset(data.decode()).encode()
+            dst.writestr(item, data)
+    return copy
+
+
 def write_input(path, switches):
     """An fmi-sim input CSV: the protocol's voltage with each jump at the
     given times as a repeated time row (value before, then after)."""
@@ -70,12 +108,12 @@ def write_input(path, switches):
     return path
 
 
-def run_fmi_sim(tmp_path, interface, interval, switches):
-    """One fmi-sim run; its output rows on the 0.01 s grid (the last row of
-    a repeated time, i.e. the values after an event)."""
+def run_fmi_sim(tmp_path, fmu, interface, interval, switches):
+    """One fmi-sim run of the archive `fmu`; its output rows on the 0.01 s
+    grid (the last row of a repeated time, i.e. the values after an event)."""
     inp = write_input(tmp_path / f"{interface}-{interval}-in.csv", switches)
     out = tmp_path / f"{interface}-{interval}-out.csv"
-    cmd = [fmi_sim(), "--model", str(driver.FMU), "-i", str(inp), "-o", str(out), interface,
+    cmd = [fmi_sim(), "--model", str(fmu), "-i", str(inp), "-o", str(out), interface,
            "-s", "0", "-f", repr(driver.STOP), "--output-interval", repr(interval)]
     done = subprocess.run(cmd, capture_output=True, text=True, env={**os.environ, "RUST_LOG": "info"})
     assert done.returncode == 0, f"{' '.join(cmd)}\n{done.stdout}\n{done.stderr}"
@@ -89,6 +127,11 @@ def run_fmi_sim(tmp_path, interface, interval, switches):
     np.testing.assert_allclose(rows[:, 0], driver.grid(STEP), rtol=0, atol=1e-9)
     result = {"time": rows[:, 0]} | {n: rows[:, i + 1] for i, n in enumerate(NAMES)}
     return result, done.stderr.strip().splitlines()[-1:]
+
+
+def label(fmu):
+    """The run's FMI version, for the table."""
+    return "FMI 3.0" if "fmi3" in pathlib.Path(fmu).name else "FMI 2.0"
 
 
 def figures(result):
@@ -135,26 +178,32 @@ def reference(native):
     })
 
 
-def test_co_simulation_gives_the_same_figures(tmp_path, reference, table):
-    """fmi-sim's CS loop sets each input to its value just before the
-    communication point (fmusim's convention: afterEvent false), so a jump
-    listed at 10 s would act from 10.01 s; listed half a step early, every
-    step sees the protocol's voltage, as in fmpy's run."""
-    early = [(t - STEP / 2 if t > 0 else t, v) for t, v in driver.SWITCHES]
-    result, log = run_fmi_sim(tmp_path, "co-simulation", STEP, early)
-    worst = deviation("CS, h = 0.01 s", reference, figures(result), table)
+def test_co_simulation_gives_the_same_figures(tmp_path, fmu, reference, table):
+    """fmi-sim's FMI 2.0 CS loop sets each input to its value just before
+    the communication point (fmusim's convention: afterEvent false), so a
+    jump listed at 10 s would act from 10.01 s; listed half a step early,
+    every step sees the protocol's voltage, as in fmpy's run. Its FMI 3.0
+    loop takes the value after a jump listed at the point (measured: the
+    half-step shift gives 2e-3 there, as listed 2e-9), so 3.0 gets the
+    jumps as listed."""
+    if label(fmu) == "FMI 3.0":
+        switches = driver.SWITCHES
+    else:
+        switches = [(t - STEP / 2 if t > 0 else t, v) for t, v in driver.SWITCHES]
+    result, log = run_fmi_sim(tmp_path, fmu, "co-simulation", STEP, switches)
+    worst = deviation(f"{label(fmu)} CS, h = 0.01 s", reference, figures(result), table)
     table.append(f"| CS log | {' '.join(log)} | | | | |")
     assert worst < 1e-7
 
 
-def test_model_exchange_euler_converges_to_co_simulation(tmp_path, reference, table):
+def test_model_exchange_euler_converges_to_co_simulation(tmp_path, fmu, reference, table):
     """Explicit Euler, first order: within 0.1 % at h = 1e-4 s and at least
     five times closer than at h = 1e-3 s. Input events land exactly on the
     jumps (fmi-sim steps to them and applies the value after the event)."""
     worst = {}
     for h in (1e-3, 1e-4):
-        result, log = run_fmi_sim(tmp_path, "model-exchange", h, driver.SWITCHES)
-        worst[h] = deviation(f"ME Euler, h = {h:g} s", reference, figures(result), table)
+        result, log = run_fmi_sim(tmp_path, fmu, "model-exchange", h, driver.SWITCHES)
+        worst[h] = deviation(f"{label(fmu)} ME Euler, h = {h:g} s", reference, figures(result), table)
         table.append(f"| ME log, h = {h:g} s | {' '.join(log)} | | | | |")
     assert worst[1e-4] < 1e-3
     assert worst[1e-4] < worst[1e-3] / 5

@@ -40,6 +40,7 @@ def test_fmpy_cli_with_the_shipped_input_file_is_the_native_run(native, tmp_path
 
 README = driver.ROOT / "README.md"
 README_FMU = "target/fmu/SmaBipennateActuator.fmu"
+README_FMU3 = "target/fmu/SmaBipennateActuator-fmi3.fmu"
 
 
 def readme_python_blocks():
@@ -54,7 +55,7 @@ def printed_figures(block):
 
 def test_readme_python_blocks_print_the_figures_their_comments_give(capfd):
     blocks = readme_python_blocks()
-    assert len(blocks) >= 2, "the README's quick start has a CS and an ME snippet"
+    assert len(blocks) >= 3, "the README's quick start has a CS, an ME and an FMI 3.0 snippet"
     namespace, cwd = {}, os.getcwd()
     os.chdir(driver.ROOT)  # the README's paths are relative to the repository root
     try:
@@ -63,8 +64,8 @@ def test_readme_python_blocks_print_the_figures_their_comments_give(capfd):
             assert expected, f"no `print(...)  # figure unit` in:\n{block}"
             out = io.StringIO()
             with contextlib.redirect_stdout(out):
-                exec(compile(block.replace(README_FMU, str(driver.FMU)), "README.md", "exec"),
-                     namespace)
+                code = block.replace(README_FMU, str(driver.FMU)).replace(README_FMU3, str(driver.FMU3))
+                exec(compile(code, "README.md", "exec"), namespace)
             assert out.getvalue().split("\n")[:-1] == expected, block
     finally:
         os.chdir(cwd)
