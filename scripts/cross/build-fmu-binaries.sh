@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Cross-builds the FMU binary (the package only: `-p sma-actuator --lib`,
-# not the CLI or the importer) for each platform, strips it into the FMI
-# layout and checks it with `sma-actuator check-binary` (exports, glibc
-# <= 2.17, NEEDED/imports, NODELETE, the Mac slices; tools/src/binary_check)
-# and the Mac signature with macho-signature.py:
+# Cross-builds the FMU binaries, FMI 2.0 and FMI 3.0 (the two packages
+# only, in one cargo run per target: `-p sma-actuator -p sma-actuator-fmi3
+# --lib`, not the CLI or the importer), for each platform, strips them into
+# the FMI layouts and checks each with `sma-actuator check-binary
+# --fmi-version 2|3` (exports, glibc <= 2.17, NEEDED/imports, NODELETE, the
+# Mac slices; tools/src/binary_check) and the Mac signatures with
+# macho-signature.py:
 #
 #   OUT/binaries/linux64/SmaBipennateActuator.so        x86_64, glibc >= 2.17
 #   OUT/binaries/win64/SmaBipennateActuator.dll         x86_64-pc-windows-gnu
@@ -11,8 +13,18 @@
 #   OUT/binaries/darwin64/SmaBipennateActuator.dylib    universal x86_64+arm64
 #   OUT/binaries/aarch64-darwin/SmaBipennateActuator.dylib  (the same file)
 #
+#   OUT/binaries-fmi3/x86_64-linux/SmaBipennateActuator.so     FMI 3.0, the same
+#   OUT/binaries-fmi3/x86_64-windows/SmaBipennateActuator.dll  targets, under
+#   OUT/binaries-fmi3/aarch64-linux/SmaBipennateActuator.so    the 3.0 platform
+#   OUT/binaries-fmi3/x86_64-darwin/SmaBipennateActuator.dylib tuples
+#   OUT/binaries-fmi3/aarch64-darwin/SmaBipennateActuator.dylib  (the same file)
+#
 # darwin64 is x86_64 in FMI 2.0.5 §2.3 and aarch64-darwin Apple Silicon;
-# fmpy looks in darwin64 on both, so the universal dylib goes in both.
+# fmpy looks in darwin64 on both, so the universal dylib goes in both (and
+# in both 3.0 tuples alike). `sma-actuator package --binaries OUT/binaries`
+# packs the 2.0 archive, `--fmi-version 3 --binaries OUT/binaries-fmi3` the
+# 3.0 one. The two cdylibs share every crate below them (sma-instance, the
+# model, the solver), so the second costs its own thin layer and its link.
 #
 # Usage: scripts/cross/build-fmu-binaries.sh [PLATFORM...]
 #   PLATFORM: linux64 win64 aarch64-linux darwin (default: all four)
@@ -56,35 +68,50 @@ if [ -z "$checker" ]; then
 fi
 [ -x "$checker" ] || { echo "build-fmu-binaries: no checker at $checker" >&2; exit 2; }
 
-# Every check of one binary for one platform; exits 1 if one fails.
+# Every check of one binary for one platform (its folder or tuple) as the
+# binary of FMI version 2 or 3; exits 1 if one fails.
 check() {
-    "$checker" check-binary "$1" --platform "$2"
+    "$checker" check-binary "$1" --platform "$2" --fmi-version "$3"
 }
 
-# Runs cargo with wall and CPU time printed after it.
+# The two FMU packages, built together: one dependency graph, one cargo run.
+packages=(-p sma-actuator -p sma-actuator-fmi3)
+
+# Runs cargo on both packages with wall and CPU time printed after it.
 timed() {
     local label=$1
     shift
-    echo "build-fmu-binaries: $label: $*"
+    echo "build-fmu-binaries: $label: $* ${packages[*]}"
     /usr/bin/time -f "build-fmu-binaries: $label: wall %e s, CPU %U s user + %S s sys" \
-        nice "$@" -p sma-actuator --release --lib --manifest-path "$manifest"
+        nice "$@" "${packages[@]}" --release --lib --manifest-path "$manifest"
 }
 
-# Strips a copy of the built binary into binaries/PLATFORM/ and prints sizes.
+# Strips a copy of the built binary into OUT/TREE/FOLDER/ and prints sizes.
 install_stripped() {
-    local built=$1 platform=$2 ext=$3 flags=$4 dest
-    dest="$out/binaries/$platform/$model.$ext"
+    local built=$1 tree=$2 folder=$3 ext=$4 flags=$5 dest
+    dest="$out/$tree/$folder/$model.$ext"
     mkdir -p "$(dirname "$dest")"
     # shellcheck disable=SC2086 # flags are words
     llvm-strip $flags -o "$dest" "$built"
-    echo "build-fmu-binaries: $platform: $(stat -c %s "$built") bytes unstripped," \
+    echo "build-fmu-binaries: $tree/$folder: $(stat -c %s "$built") bytes unstripped," \
         "$(stat -c %s "$dest") bytes stripped: $dest"
+}
+
+# Strips and checks both cdylibs of one target: the 2.0 one into
+# binaries/FOLDER2, the 3.0 one into binaries-fmi3/TUPLE3. The file names
+# are cargo's: lib<crate>.so, <crate>.dll.
+install_both() {
+    local release=$target_dir/$1/release folder2=$2 tuple3=$3 ext=$4 flags=$5 lib=lib
+    [ "$ext" = dll ] && lib=
+    install_stripped "$release/${lib}sma_actuator.$ext" binaries "$folder2" "$ext" "$flags"
+    check "$out/binaries/$folder2/$model.$ext" "$folder2" 2
+    install_stripped "$release/${lib}sma_actuator_fmi3.$ext" binaries-fmi3 "$tuple3" "$ext" "$flags"
+    check "$out/binaries-fmi3/$tuple3/$model.$ext" "$tuple3" 3
 }
 
 build_linux64() {
     timed linux64 cargo zigbuild --target x86_64-unknown-linux-gnu.2.17
-    install_stripped "$target_dir/x86_64-unknown-linux-gnu/release/libsma_actuator.so" linux64 so --strip-all
-    check "$out/binaries/linux64/$model.so" linux64
+    install_both x86_64-unknown-linux-gnu linux64 x86_64-linux so --strip-all
 }
 
 # MinGW-w64's gcc links (Debian's gcc-mingw-w64-x86-64). +crt-static asks
@@ -97,14 +124,12 @@ build_win64() {
     CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc \
         CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS="-C target-feature=+crt-static" \
         timed win64 cargo build --target x86_64-pc-windows-gnu
-    install_stripped "$target_dir/x86_64-pc-windows-gnu/release/sma_actuator.dll" win64 dll --strip-all
-    check "$out/binaries/win64/$model.dll" win64
+    install_both x86_64-pc-windows-gnu win64 x86_64-windows dll --strip-all
 }
 
 build_aarch64_linux() {
     timed aarch64-linux cargo zigbuild --target aarch64-unknown-linux-gnu.2.17
-    install_stripped "$target_dir/aarch64-unknown-linux-gnu/release/libsma_actuator.so" aarch64-linux so --strip-all
-    check "$out/binaries/aarch64-linux/$model.so" aarch64-linux
+    install_both aarch64-unknown-linux-gnu aarch64-linux aarch64-linux so --strip-all
 }
 
 # Mac: each architecture linked by rust-lld (ld64 flavour) against a stub
@@ -115,10 +140,11 @@ build_aarch64_linux() {
 # ships exactly as lld signed it (ad hoc; Apple Silicon loads no unsigned
 # code) with no later tool rewriting it; check-binary checks that it is
 # there and macho-signature.py its page hashes. llvm-lipo joins the two
-# slices without touching them.
+# slices without touching them. The install name is the model identifier's,
+# the same for the 2.0 and the 3.0 dylib.
 build_darwin() {
     local sdk=$target_dir/macos-sdk-stub
-    local lld zig_lib lipo triple var slices=() link_args
+    local lld zig_lib lipo triple var slices=() slices3=() link_args
     link_args="-C link-arg=-install_name -C link-arg=@rpath/$model.dylib -C link-arg=-x -C link-arg=-S"
     lld="$(rustc --print sysroot)/lib/rustlib/$(rustc -vV | awk '/^host:/ {print $2}')/bin/rust-lld"
     [ -x "$lld" ] || { echo "build-fmu-binaries: rust-lld not found at $lld" >&2; exit 2; }
@@ -131,20 +157,29 @@ build_darwin() {
         env SDKROOT="$sdk" "CARGO_TARGET_${var}_LINKER=$lld" \
             "CARGO_TARGET_${var}_RUSTFLAGS=-C linker-flavor=ld64.lld $link_args" \
             /usr/bin/time -f "build-fmu-binaries: darwin $triple: wall %e s, CPU %U s user + %S s sys" \
-            nice cargo build --target "$triple" -p sma-actuator --release --lib --manifest-path "$manifest"
+            nice cargo build --target "$triple" "${packages[@]}" --release --lib --manifest-path "$manifest"
         slices+=("$target_dir/$triple/release/libsma_actuator.dylib")
+        slices3+=("$target_dir/$triple/release/libsma_actuator_fmi3.dylib")
     done
-    mkdir -p "$out/binaries/darwin64" "$out/binaries/aarch64-darwin"
-    "$lipo" -create "${slices[@]}" -output "$out/binaries/darwin64/$model.dylib"
-    cp "$out/binaries/darwin64/$model.dylib" "$out/binaries/aarch64-darwin/$model.dylib"
-    echo "build-fmu-binaries: darwin64: $(stat -c %s "$out/binaries/darwin64/$model.dylib") bytes" \
-        "(stripped by the linker): $out/binaries/darwin64/$model.dylib"
+    install_universal "$lipo" binaries darwin64 aarch64-darwin 2 "${slices[@]}"
+    install_universal "$lipo" binaries-fmi3 x86_64-darwin aarch64-darwin 3 "${slices3[@]}"
+}
+
+# Joins the slices of one version into OUT/TREE/INTEL/ (a copy in
+# OUT/TREE/ARM/), checks it as FMI version FMI (both slices) and the arm64
+# slice's signature: page hashes recomputed (object cannot).
+install_universal() {
+    local lipo=$1 tree=$2 intel=$3 arm=$4 fmi=$5 dylib report
+    shift 5
+    dylib=$out/$tree/$intel/$model.dylib
+    mkdir -p "$out/$tree/$intel" "$out/$tree/$arm"
+    "$lipo" -create "$@" -output "$dylib"
+    cp "$dylib" "$out/$tree/$arm/$model.dylib"
+    echo "build-fmu-binaries: $tree/$intel: $(stat -c %s "$dylib") bytes (stripped by the linker): $dylib"
     # One universal file in both folders: both slices checked.
-    check "$out/binaries/darwin64/$model.dylib" darwin64
-    cmp -s "$out/binaries/darwin64/$model.dylib" "$out/binaries/aarch64-darwin/$model.dylib"
-    # The arm64 slice's signature: page hashes recomputed (object cannot).
-    local report
-    if report=$(python3 "$here/macho-signature.py" "$out/binaries/darwin64/$model.dylib"); then
+    check "$dylib" "$intel" "$fmi"
+    cmp -s "$dylib" "$out/$tree/$arm/$model.dylib"
+    if report=$(python3 "$here/macho-signature.py" "$dylib"); then
         echo "ok:   code signature (macho-signature.py): $(printf '%s\n' "$report" | paste -sd';' | sed 's/;/; /g')"
     else
         echo "FAIL: code signature (macho-signature.py): $(printf '%s\n' "$report" | paste -sd';' | sed 's/;/; /g')"
@@ -164,4 +199,4 @@ for p in "${platforms[@]}"; do
             ;;
     esac
 done
-echo "build-fmu-binaries: done: ${platforms[*]} in $out/binaries"
+echo "build-fmu-binaries: done: ${platforms[*]} in $out/binaries (FMI 2.0) and $out/binaries-fmi3 (FMI 3.0)"

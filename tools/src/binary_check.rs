@@ -1,12 +1,17 @@
 //! The check of an FMU binary: is a file the shared library of a platform,
-//! exporting the FMI 2.0 API and nothing else, loadable where the platform
-//! promises? One checker for the native test build, the cross builds
-//! (`scripts/cross/build-fmu-binaries.sh`) and `sma-actuator package`, which
-//! runs it on every binary it packs; `sma-actuator check-binary` prints it.
+//! exporting the API of its FMI version (2.0 or 3.0, [`Fmi`]) and nothing
+//! else, loadable where the platform promises? One checker for the native
+//! test build, the cross builds (`scripts/cross/build-fmu-binaries.sh`) and
+//! `sma-actuator package`, which runs it on every binary it packs;
+//! `sma-actuator check-binary` prints it.
 //!
 //! Every platform: the object format and machine, a shared library, every
-//! fmi2 function of the FMU's function table exported as a function,
-//! nothing else exported, no Rust-mangled symbol. Then per format:
+//! function of the version's table exported as a function (`fmi2-exports`:
+//! `sma_actuator::fmi2::machine::FUNCTIONS`; `fmi3-exports`:
+//! `sma_actuator_fmi3::machine::FUNCTIONS`), nothing else exported
+//! (`only-fmi2-exports`, `only-fmi3-exports`), no Rust-mangled symbol. The
+//! version changes those two checks only; then per format, the same for
+//! both versions:
 //! - ELF ([`elf`]): no `GLIBC_x.y` symbol version newer than the ceiling
 //!   (the platform's 2.17, or [`Options::glibc_max`]), NEEDED only system
 //!   libraries, `DF_1_NODELETE`, a non-executable stack;
@@ -27,20 +32,117 @@ mod symbols;
 
 use object::{Architecture, BinaryFormat, FileKind};
 use std::cmp::Ordering;
+use std::collections::BTreeSet;
 use std::fmt;
 use std::str::FromStr;
 
-/// The functions every FMU binary exports (and nothing else): the names of
-/// the FMU's one table of FMI functions (`sma_actuator::fmi2::machine`).
+/// The functions every FMI 2.0 binary exports (and nothing else): the
+/// names of the 2.0 FMU's one table of FMI functions
+/// (`sma_actuator::fmi2::machine`).
 pub fn fmi2_exports() -> impl Iterator<Item = &'static str> {
     sma_actuator::fmi2::machine::FUNCTIONS.iter().map(|f| f.0)
 }
 
-/// An FMI 2.0 platform folder this project ships.
+/// The functions every FMI 3.0 binary exports (and nothing else): the
+/// names of the 3.0 FMU's table (`sma_actuator_fmi3::machine`).
+pub fn fmi3_exports() -> impl Iterator<Item = &'static str> {
+    sma_actuator_fmi3::machine::FUNCTIONS.iter().map(|f| f.0)
+}
+
+/// The FMI version a binary implements: which table of functions it must
+/// export. Nothing else of the check depends on it (the same glibc,
+/// libraries, NODELETE, Mac slices for both).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Fmi {
+    /// FMI 2.0 (the `sma-actuator` package), the default: what every
+    /// check meant before there were two versions.
+    #[default]
+    V2,
+    /// FMI 3.0 (the `sma-actuator-fmi3` package).
+    V3,
+}
+
+impl Fmi {
+    /// Both versions, oldest first.
+    pub const ALL: [Fmi; 2] = [Fmi::V2, Fmi::V3];
+
+    /// The prefix of its function names and of its check names: `fmi2`.
+    pub fn prefix(self) -> &'static str {
+        match self {
+            Self::V2 => "fmi2",
+            Self::V3 => "fmi3",
+        }
+    }
+
+    /// The version as the standard writes it: `2.0`.
+    pub fn number(self) -> &'static str {
+        match self {
+            Self::V2 => "2.0",
+            Self::V3 => "3.0",
+        }
+    }
+
+    /// The value of `--fmi-version` that names it: `2`.
+    pub fn option_value(self) -> &'static str {
+        match self {
+            Self::V2 => "2",
+            Self::V3 => "3",
+        }
+    }
+
+    /// The names of the functions its binary exports, and nothing else.
+    pub fn exports(self) -> Vec<&'static str> {
+        match self {
+            Self::V2 => fmi2_exports().collect(),
+            Self::V3 => fmi3_exports().collect(),
+        }
+    }
+
+    /// The function every binary of this version exports and no binary of
+    /// the other: what tells the two apart (`fmi2GetVersion`).
+    pub fn version_function(self) -> &'static str {
+        match self {
+            Self::V2 => "fmi2GetVersion",
+            Self::V3 => "fmi3GetVersion",
+        }
+    }
+
+    /// The other version.
+    pub fn other(self) -> Fmi {
+        match self {
+            Self::V2 => Self::V3,
+            Self::V3 => Self::V2,
+        }
+    }
+}
+
+impl fmt::Display for Fmi {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "FMI {}", self.number())
+    }
+}
+
+impl FromStr for Fmi {
+    type Err = String;
+    /// `2` or `3` (`2.0`, `3.0` too): the values of `--fmi-version`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "2" | "2.0" => Ok(Self::V2),
+            "3" | "3.0" => Ok(Self::V3),
+            _ => Err(format!("must be 2 or 3 (FMI 2.0 or FMI 3.0); got `{s}`")),
+        }
+    }
+}
+
+/// A platform this project ships, with its folder in either archive.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Platform {
-    /// The folder under `binaries/` (FMI 2.0.5 §2.3).
+    /// The folder under `binaries/` of an FMI 2.0 archive (FMI 2.0.5 §2.3);
+    /// the platform's name in messages about a 2.0 binary.
     pub folder: &'static str,
+    /// The folder under `binaries/` of an FMI 3.0 archive: its platform
+    /// tuple `<arch>-<sys>` (`x86_64-linux`).
+    pub tuple: &'static str,
     /// The file extension of the shared library.
     pub ext: &'static str,
     pub format: BinaryFormat,
@@ -57,6 +159,7 @@ pub struct Platform {
 pub const PLATFORMS: [Platform; 5] = [
     Platform {
         folder: "linux64",
+        tuple: "x86_64-linux",
         ext: "so",
         format: BinaryFormat::Elf,
         arch: Architecture::X86_64,
@@ -66,6 +169,7 @@ pub const PLATFORMS: [Platform; 5] = [
     },
     Platform {
         folder: "aarch64-linux",
+        tuple: "aarch64-linux",
         ext: "so",
         format: BinaryFormat::Elf,
         arch: Architecture::Aarch64,
@@ -75,6 +179,7 @@ pub const PLATFORMS: [Platform; 5] = [
     },
     Platform {
         folder: "win64",
+        tuple: "x86_64-windows",
         ext: "dll",
         format: BinaryFormat::Pe,
         arch: Architecture::X86_64,
@@ -84,6 +189,7 @@ pub const PLATFORMS: [Platform; 5] = [
     },
     Platform {
         folder: "darwin64",
+        tuple: "x86_64-darwin",
         ext: "dylib",
         format: BinaryFormat::MachO,
         arch: Architecture::X86_64,
@@ -93,6 +199,7 @@ pub const PLATFORMS: [Platform; 5] = [
     },
     Platform {
         folder: "aarch64-darwin",
+        tuple: "aarch64-darwin",
         ext: "dylib",
         format: BinaryFormat::MachO,
         arch: Architecture::Aarch64,
@@ -102,9 +209,35 @@ pub const PLATFORMS: [Platform; 5] = [
     },
 ];
 
-/// The platform of a folder name.
-pub fn platform(folder: &str) -> Option<Platform> {
-    PLATFORMS.iter().copied().find(|p| p.folder == folder)
+impl Platform {
+    /// Its folder under `binaries/` in an archive of version `fmi`.
+    pub fn folder_for(&self, fmi: Fmi) -> &'static str {
+        match fmi {
+            Fmi::V2 => self.folder,
+            Fmi::V3 => self.tuple,
+        }
+    }
+}
+
+/// The platform of a folder name, its FMI 2.0 folder (`linux64`) or its
+/// FMI 3.0 platform tuple (`x86_64-linux`): each names one platform.
+pub fn platform(name: &str) -> Option<Platform> {
+    PLATFORMS
+        .iter()
+        .copied()
+        .find(|p| p.folder == name || p.tuple == name)
+}
+
+/// Every name [`platform`] knows: the 2.0 folders, then the 3.0 tuples
+/// that are not also 2.0 folders (`aarch64-linux` is both).
+pub fn platform_names() -> Vec<&'static str> {
+    let mut names: Vec<&'static str> = PLATFORMS.iter().map(|p| p.folder).collect();
+    for p in PLATFORMS {
+        if !names.contains(&p.tuple) {
+            names.push(p.tuple);
+        }
+    }
+    names
 }
 
 /// A dotted version number (`2.17`, `2.2.5`, `10.12`); `2.17` and `2.17.0`
@@ -160,6 +293,9 @@ pub struct Options {
     /// Linux: the newest glibc the binary may need, instead of the
     /// platform's (the native test build: this machine's glibc).
     pub glibc_max: Option<Version>,
+    /// The FMI version the binary implements: whose functions it must
+    /// export, and how the platform folder is spelled in messages.
+    pub fmi: Fmi,
 }
 
 /// One check: a short name (`exports`, `x86_64 dylibs`), whether it
@@ -175,6 +311,8 @@ pub struct Check {
 #[derive(Clone, Debug)]
 pub struct Report {
     pub platform: Platform,
+    /// The FMI version it was checked as.
+    pub fmi: Fmi,
     pub checks: Vec<Check>,
     /// What was found beside the checks (other symbol versions, a search
     /// path, the install name).
@@ -182,12 +320,18 @@ pub struct Report {
 }
 
 impl Report {
-    fn new(platform: Platform) -> Self {
+    fn new(platform: Platform, fmi: Fmi) -> Self {
         Self {
             platform,
+            fmi,
             checks: Vec::new(),
             notes: Vec::new(),
         }
+    }
+
+    /// The platform's folder as the checked version spells it.
+    pub fn folder(&self) -> &'static str {
+        self.platform.folder_for(self.fmi)
     }
 
     /// Whether every check passed.
@@ -236,8 +380,8 @@ impl fmt::Display for Unreadable {
 
 impl std::error::Error for Unreadable {}
 
-/// Checks `bytes` as the binary of `p` with the platform's limits; the
-/// error says what failed and what was found.
+/// Checks `bytes` as the FMI 2.0 binary of `p` with the platform's limits;
+/// the error says what failed and what was found.
 pub fn check(p: &Platform, bytes: &[u8]) -> Result<(), String> {
     match check_binary(p, bytes, &Options::default()) {
         Ok(r) if r.passed() => Ok(()),
@@ -249,7 +393,7 @@ pub fn check(p: &Platform, bytes: &[u8]) -> Result<(), String> {
 /// Runs every check of `p` on `bytes`.
 pub fn check_binary(p: &Platform, bytes: &[u8], opts: &Options) -> Result<Report, Unreadable> {
     let kind = kind(bytes)?;
-    let mut report = Report::new(*p);
+    let mut report = Report::new(*p, opts.fmi);
     match (p.format, kind) {
         (BinaryFormat::Elf, FileKind::Elf64 | FileKind::Elf32) => {
             elf::check(p, bytes, kind, opts, &mut report)?
@@ -262,14 +406,35 @@ pub fn check_binary(p: &Platform, bytes: &[u8], opts: &Options) -> Result<Report
         }
         _ => {
             let found = what_is(bytes)?;
+            let folder = report.folder();
             report.add(
                 "format",
                 false,
-                format!("{found}, not {} ({})", describe(p), p.folder),
+                format!("{found}, not {} ({folder})", describe(p)),
             );
         }
     }
     Ok(report)
+}
+
+/// The names a binary exports, as its export checks read them (ELF: the
+/// defined global dynamic symbols; PE: the export table; Mach-O: the
+/// export tries of all slices); empty for a file of no format checked.
+pub fn exported_names(bytes: &[u8]) -> Result<BTreeSet<String>, Unreadable> {
+    match kind(bytes)? {
+        FileKind::Elf64 => elf::exported(bytes),
+        FileKind::Pe64 => pe::exported(bytes),
+        FileKind::MachO64 | FileKind::MachOFat32 | FileKind::MachOFat64 => macho::exported(bytes),
+        _ => Ok(BTreeSet::new()),
+    }
+}
+
+/// The FMI version a binary's exports say it implements: the one whose
+/// `fmiXGetVersion` it exports (`None`: neither or both). What
+/// `check-binary` checks by default, and how `package` tells a 2.0 binary
+/// given for a 3.0 archive (or the reverse) from a broken one.
+pub fn fmi_of(bytes: &[u8]) -> Result<Option<Fmi>, Unreadable> {
+    Ok(symbols::version_of(&exported_names(bytes)?))
 }
 
 /// The platforms `bytes` is a binary of by its format and machine alone
@@ -403,15 +568,61 @@ mod tests {
     fn the_list_has_the_cs_and_me_functions() {
         // 24 common + 10 CS-only + 10 ME-only functions of fmi2Functions.h.
         assert_eq!(fmi2_exports().count(), 44);
-        assert_eq!(symbols::expected().len(), 44);
+        assert_eq!(symbols::expected(Fmi::V2).len(), 44);
         assert!(fmi2_exports().any(|l| l == "fmi2DoStep"));
         assert!(fmi2_exports().any(|l| l == "fmi2GetDerivatives"));
+    }
+
+    #[test]
+    fn the_fmi3_list_is_the_three_zero_table() {
+        // fmi3Functions.h: 75 functions, Co-Simulation, Model Exchange and
+        // Scheduled Execution together.
+        assert_eq!(fmi3_exports().count(), 75);
+        assert_eq!(Fmi::V3.exports().len(), 75);
+        assert!(fmi3_exports().any(|l| l == "fmi3GetVersion"));
+        assert!(fmi3_exports().all(|l| l.starts_with("fmi3")));
+        assert_eq!(Fmi::V2.exports(), fmi2_exports().collect::<Vec<_>>());
+        assert_eq!(Fmi::default(), Fmi::V2);
+    }
+
+    #[test]
+    fn fmi_versions_by_value() {
+        for (text, fmi) in [
+            ("2", Fmi::V2),
+            ("2.0", Fmi::V2),
+            ("3", Fmi::V3),
+            ("3.0", Fmi::V3),
+        ] {
+            assert_eq!(text.parse::<Fmi>(), Ok(fmi), "{text}");
+        }
+        for bad in ["", "1", "4", "3.1", "v3", "FMI3"] {
+            let e = bad.parse::<Fmi>().unwrap_err();
+            assert!(e.starts_with("must be 2 or 3"), "{e}");
+            assert!(e.ends_with(&format!("got `{bad}`")), "{e}");
+        }
+        assert_eq!(Fmi::V3.to_string(), "FMI 3.0");
     }
 
     #[test]
     fn platforms_by_folder() {
         assert_eq!(platform("win64").map(|p| p.ext), Some("dll"));
         assert!(platform("win32").is_none());
+        let tuples: Vec<&str> = PLATFORMS.iter().map(|p| p.folder_for(Fmi::V3)).collect();
+        assert_eq!(
+            tuples,
+            [
+                "x86_64-linux",
+                "aarch64-linux",
+                "x86_64-windows",
+                "x86_64-darwin",
+                "aarch64-darwin"
+            ]
+        );
+        for p in PLATFORMS {
+            assert_eq!(platform(p.tuple), Some(p));
+            assert_eq!(p.folder_for(Fmi::V2), p.folder);
+        }
+        assert_eq!(platform_names().len(), 8);
         assert_eq!(describe(&PLATFORMS[0]), "an ELF x86_64 shared library");
         assert_eq!(describe(&PLATFORMS[4]), "a Mach-O arm64 shared library");
     }

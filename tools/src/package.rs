@@ -1,7 +1,8 @@
 //! The `.fmu` archive: build it from its parts, and take the binary back out.
 //!
 //! Pure functions over bytes and paths; the command line (`sma-actuator
-//! package`) gathers the parts. Layout, as FMI 2.0 §2.3 prescribes:
+//! package`) gathers the parts. Layout, as FMI 2.0 §2.3 prescribes and
+//! FMI 3.0 keeps (an archive is of one version, [`Contents::fmi`]):
 //!
 //! ```text
 //! modelDescription.xml
@@ -10,11 +11,18 @@
 //! documentation/licenses/...   the project's and those linked statically
 //! ```
 //!
+//! `<platform>` is the 2.0 folder (`linux64`, `win64`, `darwin64`, ...) in
+//! a 2.0 archive and the 3.0 platform tuple (`x86_64-linux`,
+//! `x86_64-windows`, `x86_64-darwin`, ...) in a 3.0 one
+//! ([`Platform::folder_for`]).
+//!
 //! Entries are deflated, named with `/` separators and stamped with the zip
 //! epoch (1980-01-01), so the same parts always give the same bytes.
 
-use crate::binary_check::{self, Platform, Unreadable, Version};
+use crate::binary_check::{self, Fmi, Platform, Unreadable, Version};
 use object::BinaryFormat;
+use quick_xml::events::{BytesStart, Event};
+use quick_xml::{Reader, XmlVersion};
 use sma_actuator::fmi2::variables::VariableSpec;
 use std::fmt::Write as _;
 use std::io::{self, Cursor, Read, Seek, Write};
@@ -25,17 +33,22 @@ use zip::{CompressionMethod, ZipArchive, ZipWriter};
 /// The FMU's model identifier: the name of the binary and of the archive.
 pub use sma_actuator::fmi2::MODEL_IDENTIFIER;
 
-/// The platform folder of the binary that [`extract_binary`] takes out.
+/// The platform folder of the binary that [`extract_binary`] takes out
+/// (of an FMI 2.0 archive: what `simulate --fmu` loads).
 pub const PLATFORM: &str = "linux64";
 
-/// Where the linux64 binary sits inside the archive.
+/// Where the linux64 binary sits inside an FMI 2.0 archive.
 pub fn binary_entry() -> String {
     format!("binaries/{PLATFORM}/{MODEL_IDENTIFIER}.so")
 }
 
-/// Where the binary of `p` sits inside the archive.
-pub fn platform_entry(p: &Platform) -> String {
-    format!("binaries/{}/{MODEL_IDENTIFIER}.{}", p.folder, p.ext)
+/// Where the binary of `p` sits inside an archive of version `fmi`.
+pub fn platform_entry(p: &Platform, fmi: Fmi) -> String {
+    format!(
+        "binaries/{}/{MODEL_IDENTIFIER}.{}",
+        p.folder_for(fmi),
+        p.ext
+    )
 }
 
 /// `documentation/licenses/`: the project's license and those of what the
@@ -96,6 +109,8 @@ impl From<zip::result::ZipError> for PackageError {
 
 /// The parts of the archive.
 pub struct Contents<'a> {
+    /// The FMI version of the archive: how its binaries' folders are named.
+    pub fmi: Fmi,
     /// `modelDescription.xml`.
     pub model_description: &'a str,
     /// The shared library of each platform included, each platform once.
@@ -116,7 +131,11 @@ pub fn fmu_bytes(c: &Contents) -> Result<Vec<u8>, PackageError> {
         "modelDescription.xml".into(),
         c.model_description.as_bytes(),
     )];
-    entries.extend(c.binaries.iter().map(|(p, b)| (platform_entry(p), *b)));
+    entries.extend(
+        c.binaries
+            .iter()
+            .map(|(p, b)| (platform_entry(p, c.fmi), *b)),
+    );
     entries.push((
         "documentation/index.html".into(),
         c.documentation.as_bytes(),
@@ -252,18 +271,161 @@ fn and_list(items: &[&str]) -> String {
     }
 }
 
-/// `documentation/index.html`: what the model is and the FMI interfaces
-/// its description declares, the platforms packaged with what each binary
-/// needs, every variable with its unit, start value and description, the
-/// modelling choices (an HTML fragment, or a placeholder) and the paper
-/// reference.
-pub fn documentation_html(
-    vars: &[VariableSpec],
-    guid: &str,
-    interfaces: &[&str],
-    platforms: &[Packaged],
-    modelling: Option<&str>,
-) -> String {
+/// One variable as `documentation/index.html` lists it: what the archive's
+/// description declares.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Variable {
+    /// Its name, e.g. `wire_temperature`.
+    pub name: String,
+    /// As the version names it: `Real`, `Integer` (2.0); `Float64`, `Int32` (3.0).
+    pub type_name: String,
+    /// `input`, `output`, `parameter`, `local`, ...: the page's group.
+    pub causality: String,
+    /// `fixed`, `tunable`, `discrete`, `continuous`, ...
+    pub variability: String,
+    /// The unit, e.g. `K`.
+    pub unit: Option<String>,
+    /// The preferred display unit, e.g. `degC`.
+    pub display_unit: Option<String>,
+    /// The start value as the description writes it.
+    pub start: Option<String>,
+    /// What it is, with the paper's symbol.
+    pub description: String,
+}
+
+impl From<&VariableSpec> for Variable {
+    /// A row of the 2.0 table, which `modelDescription.xml` is written from.
+    fn from(v: &VariableSpec) -> Self {
+        let owned = |s: Option<&str>| s.map(str::to_string);
+        Self {
+            name: v.name.into(),
+            type_name: v.type_name.into(),
+            causality: v.causality.into(),
+            variability: v.variability.into(),
+            unit: owned(v.unit),
+            display_unit: owned(v.display_unit),
+            start: owned(v.start),
+            description: v.description.into(),
+        }
+    }
+}
+
+/// The variables of an FMI 3.0 `modelDescription.xml`, in its order: each
+/// element directly under `<ModelVariables>`, its type the element's name.
+/// Read back from the XML rather than from the 2.0 table, since the 3.0
+/// description declares more (its types, the event indicators that are
+/// variables of their own) and the page lists what ships beside it.
+pub fn fmi3_variables(xml: &str) -> Result<Vec<Variable>, String> {
+    let bad = |e: quick_xml::Error| format!("the FMI 3.0 modelDescription.xml: {e}");
+    let mut reader = Reader::from_str(xml);
+    // Depth below <ModelVariables>, once inside it.
+    let mut depth: Option<usize> = None;
+    let mut out = Vec::new();
+    loop {
+        match reader.read_event().map_err(bad)? {
+            Event::Start(e) => match depth {
+                None if e.name().as_ref() == "ModelVariables" => depth = Some(0),
+                None => {}
+                Some(d) => {
+                    if d == 0 {
+                        out.push(variable(&e)?);
+                    }
+                    depth = Some(d + 1);
+                }
+            },
+            Event::Empty(e) if depth == Some(0) => out.push(variable(&e)?),
+            Event::End(_) => match depth {
+                Some(0) => return Ok(out),
+                Some(d) => depth = Some(d - 1),
+                None => {}
+            },
+            Event::Eof => return Ok(out),
+            _ => {}
+        }
+    }
+}
+
+/// One variable element of a 3.0 description; it must have a name.
+fn variable(e: &BytesStart) -> Result<Variable, String> {
+    let type_name = e.name().as_ref().to_string();
+    // FMI 3.0's defaults where an attribute is left out.
+    let variability = match type_name.as_str() {
+        "Float32" | "Float64" => "continuous",
+        _ => "discrete",
+    };
+    let mut v = Variable {
+        name: String::new(),
+        type_name,
+        causality: "local".into(),
+        variability: variability.into(),
+        unit: None,
+        display_unit: None,
+        start: None,
+        description: String::new(),
+    };
+    for attribute in e.attributes() {
+        let a = attribute.map_err(|err| format!("a <{}> element: {err}", v.type_name))?;
+        let value = a
+            .normalized_value(XmlVersion::Explicit1_0)
+            .map_err(|err| format!("a <{}> element: {err}", v.type_name))?
+            .into_owned();
+        match a.key.as_ref() {
+            "name" => v.name = value,
+            "causality" => v.causality = value,
+            "variability" => v.variability = value,
+            "unit" => v.unit = Some(value),
+            "displayUnit" => v.display_unit = Some(value),
+            "start" => v.start = Some(value),
+            "description" => v.description = value,
+            _ => {}
+        }
+    }
+    if v.name.is_empty() {
+        return Err(format!("a <{}> variable without a name", v.type_name));
+    }
+    Ok(v)
+}
+
+/// What `documentation/index.html` is made of.
+pub struct Page<'a> {
+    /// The FMI version of the archive: the wording, the name of the token,
+    /// the folders of the binaries.
+    pub fmi: Fmi,
+    /// The variables of the description, in its order.
+    pub variables: &'a [Variable],
+    /// The description's GUID (2.0) or instantiationToken (3.0).
+    pub token: &'a str,
+    /// The interfaces the description declares ([`interfaces`]).
+    pub interfaces: &'a [&'a str],
+    /// The binaries in the archive and what each needs ([`packaged`]).
+    pub platforms: &'a [Packaged],
+    /// The modelling notes, an HTML fragment (`None`: a placeholder).
+    pub modelling: Option<&'a str>,
+}
+
+/// The name FMI gives the description's identity: 2.0's `guid`, 3.0's
+/// `instantiationToken`.
+pub fn token_name(fmi: Fmi) -> &'static str {
+    match fmi {
+        Fmi::V2 => "GUID",
+        Fmi::V3 => "instantiationToken",
+    }
+}
+
+/// `documentation/index.html`: what the model is (of which FMI version)
+/// and the FMI interfaces its description declares, the platforms packaged
+/// with what each binary needs, every variable with its unit, start value
+/// and description, the modelling choices (an HTML fragment, or a
+/// placeholder) and the paper reference.
+pub fn documentation_html(page: &Page) -> String {
+    let Page {
+        fmi,
+        variables,
+        token,
+        interfaces,
+        platforms,
+        modelling,
+    } = *page;
     let mut h = String::new();
     h.push_str(concat!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\">",
@@ -279,7 +441,8 @@ pub fn documentation_html(
     };
     let _ = write!(
         h,
-        "<p>An FMI 2.0 model{kinds} of a bipennate actuator driven by ",
+        "<p>An FMI {} model{kinds} of a bipennate actuator driven by ",
+        fmi.number(),
         kinds = escape(&kinds)
     );
     h.push_str(concat!(
@@ -299,11 +462,12 @@ pub fn documentation_html(
     }
     let _ = writeln!(
         h,
-        "<p>Model identifier <code>{MODEL_IDENTIFIER}</code>, GUID <code>{}</code>.</p>",
-        escape(guid)
+        "<p>Model identifier <code>{MODEL_IDENTIFIER}</code>, {} <code>{}</code>.</p>",
+        token_name(fmi),
+        escape(token)
     );
-    platforms_table(&mut h, platforms);
-    variables_table(&mut h, vars);
+    platforms_table(&mut h, platforms, fmi);
+    variables_table(&mut h, variables);
     h.push_str("<h2>Modelling choices</h2>\n");
     h.push_str(modelling.unwrap_or(MODELLING_PLACEHOLDER));
     let _ = write!(
@@ -343,22 +507,27 @@ pub fn markdown_fragment(markdown: &str) -> String {
 }
 
 /// The binaries in this archive and what each needs: only the folders
-/// packaged, so a build without the cross toolchains names linux64 alone.
-fn platforms_table(h: &mut String, platforms: &[Packaged]) {
+/// packaged (named as the version names them), so a build without the
+/// cross toolchains names linux64 (x86_64-linux) alone.
+fn platforms_table(h: &mut String, platforms: &[Packaged], fmi: Fmi) {
     h.push_str("<h2>Platforms</h2>\n");
     if platforms.is_empty() {
         h.push_str("<p>This archive holds no binary.</p>\n");
     } else {
+        let checker = match fmi {
+            Fmi::V2 => "sma-actuator check-binary",
+            Fmi::V3 => "sma-actuator check-binary --fmi-version 3",
+        };
         h.push_str("<p>The binaries in this archive; what each needs was read from ");
         h.push_str("the binary when it was packaged, after it passed the checks of ");
-        h.push_str("<code>sma-actuator check-binary</code>.</p>\n<table>\n");
+        let _ = write!(h, "<code>{checker}</code>.</p>\n<table>\n");
         h.push_str("<tr><th>folder</th><th>binary</th><th>runs on</th></tr>\n");
     }
     for p in platforms {
         let _ = writeln!(
             h,
             "<tr><td><code>binaries/{}</code></td><td><code>{MODEL_IDENTIFIER}.{}</code></td><td>{}</td></tr>",
-            p.platform.folder,
+            p.platform.folder_for(fmi),
             p.platform.ext,
             escape(&runs_on(p))
         );
@@ -417,17 +586,23 @@ const GROUPS: [(&str, &str); 6] = [
     ("independent", "Independent variable"),
 ];
 
-/// The variables grouped by causality (start values in SI units).
-fn variables_table(h: &mut String, vars: &[VariableSpec]) {
+/// The variables grouped by causality (start values in SI units); one of
+/// a causality no group names goes last, under "Other variables", so that
+/// no variable of the description is left off the page.
+fn variables_table(h: &mut String, vars: &[Variable]) {
     h.push_str("<h2>Variables</h2>\n<p>Start values are in the SI unit of the variable.</p>\n");
     for (causality, title) in GROUPS {
-        let in_group: Vec<&VariableSpec> =
-            vars.iter().filter(|v| v.causality == causality).collect();
+        let in_group: Vec<&Variable> = vars.iter().filter(|v| v.causality == causality).collect();
         write_group(h, title, &in_group);
     }
+    let others: Vec<&Variable> = vars
+        .iter()
+        .filter(|v| GROUPS.iter().all(|(c, _)| v.causality != *c))
+        .collect();
+    write_group(h, "Other variables", &others);
 }
 
-fn write_group(h: &mut String, title: &str, vars: &[&VariableSpec]) {
+fn write_group(h: &mut String, title: &str, vars: &[&Variable]) {
     if vars.is_empty() {
         return;
     }
@@ -436,13 +611,13 @@ fn write_group(h: &mut String, title: &str, vars: &[&VariableSpec]) {
     h.push_str("<th>unit</th><th>display unit</th><th>start</th><th>description</th></tr>\n");
     for v in vars {
         let cells = [
-            v.name,
-            v.type_name,
-            v.variability,
-            v.unit.unwrap_or(""),
-            v.display_unit.unwrap_or(""),
-            v.start.unwrap_or("—"),
-            v.description,
+            v.name.as_str(),
+            &v.type_name,
+            &v.variability,
+            v.unit.as_deref().unwrap_or(""),
+            v.display_unit.as_deref().unwrap_or(""),
+            v.start.as_deref().unwrap_or("—"),
+            &v.description,
         ];
         h.push_str("<tr>");
         for (i, c) in cells.iter().enumerate() {
@@ -481,6 +656,7 @@ mod tests {
 
     fn contents() -> Contents<'static> {
         Contents {
+            fmi: Fmi::V2,
             model_description: "<fmiModelDescription/>",
             binaries: &BINARIES,
             documentation: "<html></html>",
@@ -510,6 +686,31 @@ mod tests {
         );
         let so = read_entry(Cursor::new(&bytes), &binary_entry()).unwrap();
         assert_eq!(so, b"\x7fELF fake");
+    }
+
+    /// The same parts in a 3.0 archive: the binaries under the platform
+    /// tuples, nothing else moved.
+    #[test]
+    fn a_three_zero_archive_names_the_folders_by_tuple() {
+        let c = Contents {
+            fmi: Fmi::V3,
+            ..contents()
+        };
+        let bytes = fmu_bytes(&c).unwrap();
+        let mut zip = ZipArchive::new(Cursor::new(&bytes)).unwrap();
+        let names: Vec<String> = (0..zip.len())
+            .map(|i| zip.by_index(i).unwrap().name().unwrap().to_string())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "modelDescription.xml",
+                "binaries/x86_64-linux/SmaBipennateActuator.so",
+                "binaries/x86_64-windows/SmaBipennateActuator.dll",
+                "documentation/index.html",
+                "documentation/licenses/MIT.txt",
+            ]
+        );
     }
 
     #[test]
@@ -562,13 +763,29 @@ mod tests {
             .collect()
     }
 
+    /// The 2.0 table as the page lists it.
+    fn fmi2_variables() -> Vec<Variable> {
+        let vars = sma_actuator::fmi2::variables::VARIABLES;
+        vars.iter().map(Variable::from).collect()
+    }
+
+    /// A 2.0 page of `platforms` with the interfaces and notes given.
+    fn page_html(interfaces: &[&str], platforms: &[Packaged], modelling: Option<&str>) -> String {
+        documentation_html(&Page {
+            fmi: Fmi::V2,
+            variables: &fmi2_variables(),
+            token: "{g}",
+            interfaces,
+            platforms,
+            modelling,
+        })
+    }
+
     #[test]
     fn documentation_lists_variables_and_escapes() {
         let vars = sma_actuator::fmi2::variables::VARIABLES;
         let all: Vec<&str> = PLATFORMS.iter().map(|p| p.folder).collect();
-        let html = documentation_html(
-            vars,
-            "{g}",
+        let html = page_html(
             &["Co-Simulation"],
             &synthetic(&all),
             Some("<p>notes & more</p>"),
@@ -582,11 +799,102 @@ mod tests {
         }
         assert!(html.contains("<p>notes & more</p>"));
         assert!(html.contains("bipennate muscle"));
+        assert!(html.contains("GUID <code>{g}</code>"));
         assert_eq!(named_folders(&html), all);
-        let placeholder = documentation_html(vars, "{g}", &[], &synthetic(&all[..1]), None);
+        assert!(!html.contains("Other variables"));
+        let placeholder = page_html(&[], &synthetic(&all[..1]), None);
         assert!(placeholder.contains(MODELLING_PLACEHOLDER));
         assert!(placeholder.contains("<p>An FMI 2.0 model of a bipennate"));
         assert_eq!(escape("a<b&\"c\""), "a&lt;b&amp;&quot;c&quot;");
+    }
+
+    /// The 3.0 page: FMI 3.0, the instantiationToken where 2.0 has the
+    /// GUID, the platform tuples, and every variable of the 3.0 description
+    /// with its 3.0 type (the event indicators of their own among them).
+    #[test]
+    fn the_three_zero_page_says_so_and_lists_its_description() {
+        let xml = sma_actuator_fmi3::MODEL_DESCRIPTION_XML;
+        let vars = fmi3_variables(xml).unwrap();
+        assert_eq!(
+            vars.len(),
+            xml.matches("<Float64 ").count() + xml.matches("<Int32 ").count()
+        );
+        assert!(vars.len() > sma_actuator::fmi2::variables::VARIABLES.len());
+        let all: Vec<&str> = PLATFORMS.iter().map(|p| p.folder).collect();
+        let token = sma_actuator_fmi3::INSTANTIATION_TOKEN;
+        let html = documentation_html(&Page {
+            fmi: Fmi::V3,
+            variables: &vars,
+            token,
+            interfaces: &interfaces(xml),
+            platforms: &synthetic(&all),
+            modelling: None,
+        });
+        assert!(html.contains("<p>An FMI 3.0 model (Co-Simulation and Model Exchange)"));
+        assert!(html.contains(&format!("instantiationToken <code>{token}</code>")));
+        assert!(
+            !html.contains("GUID") && !html.contains("FMI 2.0"),
+            "{html}"
+        );
+        assert!(html.contains("check-binary --fmi-version 3"));
+        let tuples = [
+            "x86_64-linux",
+            "aarch64-linux",
+            "x86_64-windows",
+            "x86_64-darwin",
+            "aarch64-darwin",
+        ];
+        assert_eq!(named_folders(&html), tuples);
+        for v in &vars {
+            let row = format!(
+                "<tr><td><code>{}</code></td><td>{}</td>",
+                escape(&v.name),
+                v.type_name
+            );
+            assert!(html.contains(&row), "{row}");
+        }
+        let ambient = vars
+            .iter()
+            .find(|v| v.name == "ambient_temperature")
+            .unwrap();
+        assert_eq!(ambient.type_name, "Float64");
+        assert_eq!(ambient.display_unit.as_deref(), Some("degC"));
+        assert!(
+            ambient.description.contains("A_f'"),
+            "{}",
+            ambient.description
+        );
+        assert!(vars.iter().any(|v| v.type_name == "Int32"));
+    }
+
+    #[test]
+    fn a_three_zero_description_is_read_as_written() {
+        let xml = concat!(
+            "<fmiModelDescription><ModelVariables>",
+            "<Float64 name=\"x\" causality=\"output\" unit=\"m\" description=\"a &lt; b\"/>",
+            "<Int32 name=\"n\" causality=\"parameter\" variability=\"fixed\" start=\"2\">",
+            "<Dimension start=\"1\"/></Int32>",
+            "</ModelVariables><ModelStructure><Output valueReference=\"1\"/></ModelStructure>",
+            "</fmiModelDescription>"
+        );
+        let vars = fmi3_variables(xml).unwrap();
+        let names: Vec<(&str, &str)> = vars
+            .iter()
+            .map(|v| (v.name.as_str(), v.type_name.as_str()))
+            .collect();
+        assert_eq!(names, [("x", "Float64"), ("n", "Int32")]);
+        assert_eq!(vars[0].description, "a < b");
+        assert_eq!(vars[1].start.as_deref(), Some("2"));
+        assert_eq!(
+            vars[0].variability, "continuous",
+            "3.0's default for a Float64"
+        );
+        assert_eq!(vars[1].variability, "fixed");
+        let nameless = "<a><ModelVariables><Float64 causality=\"local\"/></ModelVariables></a>";
+        assert!(fmi3_variables(nameless)
+            .unwrap_err()
+            .contains("without a name"));
+        assert!(fmi3_variables("<a><ModelVariables><b></c></a>").is_err());
     }
 
     /// linux64 needing 2.17, win64 and darwin64: each named with what it
@@ -595,8 +903,7 @@ mod tests {
     fn page_names_the_packaged_platforms_and_nothing_else() {
         let packaged = synthetic(&["linux64", "win64", "darwin64"]);
         let both = ["Co-Simulation", "Model Exchange"];
-        let vars = sma_actuator::fmi2::variables::VARIABLES;
-        let html = documentation_html(vars, "{g}", &both, &packaged, None);
+        let html = page_html(&both, &packaged, None);
         assert_eq!(named_folders(&html), ["linux64", "win64", "darwin64"]);
         let section = platforms_section(&html);
         for absent in ["aarch64-linux", "aarch64-darwin", "aarch64"] {
@@ -618,7 +925,7 @@ mod tests {
             platform: PLATFORMS[0],
             needs: Needs::Glibc(None),
         }];
-        let html = documentation_html(vars, "{g}", &both, &none, None);
+        let html = page_html(&both, &none, None);
         assert!(html.contains("any glibc"), "{html}");
     }
 

@@ -1,12 +1,15 @@
 //! The FMU binary check (`binary_check`, `sma-actuator check-binary`) on the
-//! cdylib of this workspace, and on binaries it must refuse: a text file,
+//! cdylibs of this workspace (the FMI 2.0 one, and the FMI 3.0 one: each
+//! passes as its version and fails as the other's, by the two export checks
+//! alone), and on binaries it must refuse: a text file,
 //! a truncated copy, an ELF of another machine, a relocatable object, and
 //! small shared libraries built here with `cc -shared` (all fmi2 functions;
 //! one missing; extra exports, one Rust-mangled; no `-z nodelete`; a
 //! non-system NEEDED; a symbol of glibc 2.25) and, with MinGW-w64's gcc,
 //! DLLs. With `SMA_ACTUATOR_BINARIES` naming the folder of the cross builds
 //! (scripts/cross/build-fmu-binaries.sh: target/fmu-binaries/binaries),
-//! those five binaries too, and a thin slice of the universal dylib.
+//! those five binaries too, and a thin slice of the universal dylib; the
+//! FMI 3.0 ones of binaries-fmi3/ beside that folder, as FMI 3.0.
 //!
 //! Without a C compiler the tests built on one print why and pass, except
 //! where `CI` is set (to anything but empty or `false`): there they fail,
@@ -14,7 +17,7 @@
 #![cfg(all(target_os = "linux", target_env = "gnu"))]
 
 use sma_actuator_tools::binary_check::{
-    self, check_binary, infer_platforms, platform, Options, Report, Version,
+    self, check_binary, fmi_of, infer_platforms, platform, Fmi, Options, Report, Version,
 };
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -35,6 +38,20 @@ fn host_glibc() -> Version {
 fn native() -> Options {
     Options {
         glibc_max: Some(host_glibc()),
+        ..Options::default()
+    }
+}
+
+/// [`native`], checking as the binary of `fmi`.
+fn native_as(fmi: Fmi) -> Options {
+    Options { fmi, ..native() }
+}
+
+/// The platform's checks only, as the binary of `fmi`.
+fn as_version(fmi: Fmi) -> Options {
+    Options {
+        fmi,
+        ..Options::default()
     }
 }
 
@@ -127,6 +144,190 @@ fn the_fmu_binary_passes_every_check() {
         assert!(out.contains(part), "`{part}` missing from:\n{out}");
     }
     assert!(!out.contains("FAIL"), "{out}");
+}
+
+/// The FMI 3.0 cdylib passes every check as FMI 3.0, the same nine checks
+/// but the two export checks named for 3.0; `check-binary` infers 3.0 from
+/// its exports (fmi3GetVersion) and spells the platform as 3.0 does.
+#[test]
+fn the_fmi3_binary_passes_as_fmi3() {
+    let so = common::fmi3_cdylib();
+    let bytes = std::fs::read(&so).unwrap();
+    assert_eq!(fmi_of(&bytes).unwrap(), Some(Fmi::V3));
+    let r = check_binary(&linux64(), &bytes, &native_as(Fmi::V3)).unwrap();
+    assert!(r.passed(), "{}: {}", so.display(), r.failure_summary());
+    let names: Vec<&str> = r.checks.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "format",
+            "shared-library",
+            "fmi3-exports",
+            "only-fmi3-exports",
+            "no-rust-symbols",
+            "glibc",
+            "needed",
+            "nodelete",
+            "stack"
+        ]
+    );
+    let detail = &r.get("only-fmi3-exports").unwrap().detail;
+    assert_eq!(detail, ".dynsym: 75 symbols, all fmi3*");
+
+    let glibc = host_glibc().to_string();
+    for extra in [&[][..], &["--fmi-version", "3"], &["--platform", "linux64"]] {
+        let mut args = vec!["check-binary", s(&so), "--glibc-max", &glibc];
+        args.extend(extra);
+        let o = run(&args);
+        let out = text(&o);
+        assert_eq!(o.status.code(), Some(0), "{extra:?}: {out}");
+        for part in [
+            "as x86_64-linux (an ELF x86_64 shared library",
+            "ok:   fmi3-exports: .dynsym: all 75 fmi3* functions of the FMU's table",
+            "check-binary: 9 checks passed",
+        ] {
+            assert!(out.contains(part), "`{part}` missing from:\n{out}");
+        }
+        let why = if extra.is_empty() || extra[0] == "--platform" {
+            "FMI 3.0 (it exports fmi3GetVersion)"
+        } else {
+            "FMI 3.0 (--fmi-version 3)"
+        };
+        assert!(out.contains(why), "`{why}` missing from:\n{out}");
+    }
+}
+
+/// Each version's binary fails as the other's: the two export checks
+/// only, the first saying what the binary is; `check-binary` says which
+/// option checks it as what it is.
+#[test]
+fn each_binary_fails_as_the_other_version_by_its_exports() {
+    let cases = [
+        (
+            common::fmi3_cdylib(),
+            Fmi::V2,
+            "fmi2",
+            "fmi3GetVersion: an FMI 3.0 binary, not FMI 2.0",
+        ),
+        (
+            cdylib(),
+            Fmi::V3,
+            "fmi3",
+            "fmi2GetVersion: an FMI 2.0 binary, not FMI 3.0",
+        ),
+    ];
+    let glibc = host_glibc().to_string();
+    for (so, fmi, prefix, what) in cases {
+        let bytes = std::fs::read(&so).unwrap();
+        let r = check_binary(&linux64(), &bytes, &native_as(fmi)).unwrap();
+        let exports = format!("{prefix}-exports");
+        let only = format!("only-{prefix}-exports");
+        assert_eq!(
+            failed(&r),
+            [exports.as_str(), only.as_str()],
+            "{}",
+            so.display()
+        );
+        let detail = &r.get(&exports).unwrap().detail;
+        let n = fmi.exports().len();
+        assert!(
+            detail.contains(&format!("{n} of the {n} {prefix}* functions not exported")),
+            "{detail}"
+        );
+        assert!(
+            detail.ends_with(&format!("(it exports {what})")),
+            "{detail}"
+        );
+
+        let o = run(&[
+            "check-binary",
+            s(&so),
+            "--glibc-max",
+            &glibc,
+            "--fmi-version",
+            fmi.option_value(),
+        ]);
+        let out = text(&o);
+        assert_eq!(o.status.code(), Some(1), "{out}");
+        let other = fmi.other().option_value();
+        for part in [
+            format!("FAIL: {exports}: .dynsym: {n} of the {n}"),
+            format!("FAIL: {only}: .dynsym: "),
+            format!(
+                "check-binary: 2 of 9 checks failed: {} ({exports}, {only})",
+                s(&so)
+            ),
+            format!("note: it exports {}", fmi.other().version_function()),
+            format!("--fmi-version {other} checks it as one"),
+        ] {
+            assert!(out.contains(&part), "`{part}` missing from:\n{out}");
+        }
+    }
+}
+
+/// `--fmi-version` takes 2 or 3 (2.0, 3.0): anything else is a usage error
+/// (exit 2) naming the option, the rule and the value; `--platform` takes
+/// both spellings of a folder and nothing else.
+#[test]
+fn fmi_version_and_platform_values() {
+    let so = cdylib();
+    for bad in ["4", "3.1", "three", ""] {
+        let o = run(&["check-binary", s(&so), "--fmi-version", bad]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {err}");
+        let named = format!("invalid value '{bad}' for '--fmi-version <VERSION>'");
+        assert!(err.contains(&named), "{err}");
+        assert!(
+            err.contains(&format!("must be 2 or 3 (FMI 2.0 or FMI 3.0); got `{bad}`")),
+            "{err}"
+        );
+    }
+    let glibc = host_glibc().to_string();
+    for good in ["2", "2.0"] {
+        let o = run(&[
+            "check-binary",
+            s(&so),
+            "--glibc-max",
+            &glibc,
+            "--fmi-version",
+            good,
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{good}: {}", text(&o));
+    }
+    let o = run(&[
+        "check-binary",
+        s(&so),
+        "--glibc-max",
+        &glibc,
+        "--platform",
+        "x86_64-linux",
+    ]);
+    let out = text(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    assert!(
+        out.contains("as linux64 (an ELF"),
+        "2.0 checked, 2.0 spelled: {out}"
+    );
+    assert!(out.contains("FMI 2.0 (it exports fmi2GetVersion)"), "{out}");
+    // The 3.0 spelling of another platform: its checks, its name.
+    let o = run(&[
+        "check-binary",
+        s(&so),
+        "--platform",
+        "x86_64-windows",
+        "--fmi-version",
+        "3",
+    ]);
+    let out = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{out}");
+    assert!(out.contains("FAIL: format: an ELF x86_64 shared library, not a PE x86_64 shared library (x86_64-windows)"), "{out}");
+    let o = run(&["check-binary", s(&so), "--platform", "x86_64-win"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(
+        text(&o).contains("x86_64-windows"),
+        "the valid names listed: {}",
+        text(&o)
+    );
 }
 
 #[test]
@@ -407,6 +608,64 @@ fn small_libraries_pass_or_fail_by_what_they_export_and_link() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+fn fmi3() -> Vec<&'static str> {
+    binary_check::fmi3_exports().collect()
+}
+
+/// The same small libraries for FMI 3.0: every fmi3 function passes as 3.0
+/// (and `check-binary` infers 3.0), one missing fails `fmi3-exports`, and
+/// a library exporting both versions' functions passes as neither.
+#[test]
+fn small_fmi3_libraries_pass_or_fail_by_their_exports() {
+    if missing("cc") {
+        return;
+    }
+    let dir = scratch("cc-fmi3");
+    let nodelete = ["-Wl,-z,nodelete"];
+    let good = cc_shared(&dir, "libgood3.so", &c_source(&fmi3(), ""), &nodelete);
+    let r = check_file_as(&good, Fmi::V3);
+    assert!(r.passed(), "{}", r.failure_summary());
+    let r = check_file_as(&good, Fmi::V2);
+    assert_eq!(failed(&r), ["fmi2-exports", "only-fmi2-exports"]);
+    let o = run(&["check-binary", s(&good)]);
+    let out = text(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    assert!(out.contains("FMI 3.0 (it exports fmi3GetVersion)"), "{out}");
+
+    let mut fewer = fmi3();
+    fewer.retain(|n| *n != "fmi3DoStep");
+    let lib = cc_shared(&dir, "libmissing3.so", &c_source(&fewer, ""), &nodelete);
+    let r = check_file_as(&lib, Fmi::V3);
+    assert_eq!(failed(&r), ["fmi3-exports"]);
+    let detail = &r.get("fmi3-exports").unwrap().detail;
+    assert_eq!(
+        detail,
+        ".dynsym: 1 of the 75 fmi3* functions not exported: fmi3DoStep"
+    );
+
+    let both = [fmi2(), fmi3()].concat();
+    let lib = cc_shared(&dir, "libboth.so", &c_source(&both, ""), &nodelete);
+    let bytes = std::fs::read(&lib).unwrap();
+    assert_eq!(fmi_of(&bytes).unwrap(), None);
+    for (fmi, only, n) in [
+        (Fmi::V2, "only-fmi2-exports", 75),
+        (Fmi::V3, "only-fmi3-exports", 44),
+    ] {
+        let r = check_file_as(&lib, fmi);
+        assert_eq!(failed(&r), [only], "{}", r.failure_summary());
+        let detail = &r.get(only).unwrap().detail;
+        assert!(
+            detail.contains(&format!("{n} other symbols exported")),
+            "{detail}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn check_file_as(path: &Path, fmi: Fmi) -> Report {
+    check_binary(&linux64(), &std::fs::read(path).unwrap(), &as_version(fmi)).unwrap()
+}
+
 #[test]
 fn small_dlls_pass_or_fail_by_their_exports() {
     let gcc = "x86_64-w64-mingw32-gcc";
@@ -455,6 +714,18 @@ fn small_dlls_pass_or_fail_by_their_exports() {
     assert!(r.checks[0]
         .detail
         .starts_with("a PE x86_64 DLL, not an ELF x86_64"));
+    // A 3.0 DLL: passes as 3.0 only, its version read from the export table.
+    let good3 = build("good3.dll", &fmi3(), "");
+    assert_eq!(fmi_of(&good3).unwrap(), Some(Fmi::V3));
+    let r = check_binary(&win64, &good3, &as_version(Fmi::V3)).unwrap();
+    assert!(r.passed(), "{}", r.failure_summary());
+    let r = check_binary(&win64, &good3, &Options::default()).unwrap();
+    assert_eq!(failed(&r), ["fmi2-exports", "only-fmi2-exports"]);
+    let r = check_binary(&linux64(), &good3, &as_version(Fmi::V3)).unwrap();
+    assert_eq!(
+        r.checks[0].detail,
+        "a PE x86_64 DLL, not an ELF x86_64 shared library (x86_64-linux)"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -462,7 +733,8 @@ fn small_dlls_pass_or_fail_by_their_exports() {
 /// `SMA_ACTUATOR_BINARIES` names their folder (e.g.
 /// target/fmu-binaries/binaries): not by default, since scripts/test.sh runs
 /// the tests before it builds them afresh, and an older build need not pass
-/// newer checks.
+/// newer checks. The FMI 3.0 ones, in binaries-fmi3/ beside it under the
+/// platform tuples, as FMI 3.0 (and none of them as 2.0).
 #[test]
 fn the_cross_built_binaries_pass_when_given() {
     let Some(dir) = std::env::var_os("SMA_ACTUATOR_BINARIES").map(PathBuf::from) else {
@@ -474,23 +746,37 @@ fn the_cross_built_binaries_pass_when_given() {
         "SMA_ACTUATOR_BINARIES={}: no folder",
         dir.display()
     );
+    cross_built(&dir, Fmi::V2);
+    let fmi3 = dir.with_file_name("binaries-fmi3");
+    if fmi3.is_dir() {
+        cross_built(&fmi3, Fmi::V3);
+    } else {
+        println!("skipped: no {}", fmi3.display());
+    }
+}
+
+/// Every binary of a folder laid out as the `binaries/` of an archive of
+/// `fmi`, checked as that version; the universal dylib's thin slice too.
+fn cross_built(dir: &Path, fmi: Fmi) {
     for p in binary_check::PLATFORMS {
         let path = dir
-            .join(p.folder)
+            .join(p.folder_for(fmi))
             .join(format!("SmaBipennateActuator.{}", p.ext));
         let Ok(bytes) = std::fs::read(&path) else {
             println!("skipped: no {}", path.display());
             continue;
         };
-        let r = check_binary(&p, &bytes, &Options::default()).unwrap();
+        assert_eq!(fmi_of(&bytes).unwrap(), Some(fmi), "{}", path.display());
+        let r = check_binary(&p, &bytes, &as_version(fmi)).unwrap();
         assert!(r.passed(), "{}: {}", path.display(), r.failure_summary());
+        let r = check_binary(&p, &bytes, &as_version(fmi.other())).unwrap();
+        assert!(!r.passed(), "{} passed as {}", path.display(), fmi.other());
         if p.folder == "aarch64-darwin" {
             // One slice alone is no universal binary.
             let arm64 = thin_slice(&bytes, 0x0100_000c);
-            let r = check_binary(&p, arm64, &Options::default()).unwrap();
+            let r = check_binary(&p, arm64, &as_version(fmi)).unwrap();
             assert_eq!(failed(&r), ["universal"], "{}", r.failure_summary());
-            let r =
-                check_binary(&platform("darwin64").unwrap(), arm64, &Options::default()).unwrap();
+            let r = check_binary(&platform("darwin64").unwrap(), arm64, &as_version(fmi)).unwrap();
             assert_eq!(
                 failed(&r),
                 ["universal", "arm64 format"],

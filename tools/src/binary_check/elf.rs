@@ -3,10 +3,10 @@
 //!
 //! - `format`, `shared-library`: ELF64 little-endian of the platform's
 //!   machine, `ET_DYN` and no position-independent executable;
-//! - `fmi2-exports`, `only-fmi2-exports`: the dynamic symbol table's
-//!   defined global symbols (without the absolute ones, the names of
-//!   symbol versions) are exactly the fmi2 functions, each `STT_FUNC` in
-//!   an executable section;
+//! - `fmi2-exports`, `only-fmi2-exports` (`fmi3-...` for FMI 3.0): the
+//!   dynamic symbol table's defined global symbols (without the absolute
+//!   ones, the names of symbol versions) are exactly the functions of the
+//!   version's table, each `STT_FUNC` in an executable section;
 //! - `no-rust-symbols`: no dynamic symbol, defined or undefined, mangled;
 //! - `glibc`: no `GLIBC_x.y` in `.gnu.version_r` newer than the ceiling
 //!   (nor `GLIBC_PRIVATE`);
@@ -233,6 +233,13 @@ fn symbols(
     Ok(s)
 }
 
+/// The names a 64-bit ELF file exports, as the export checks read them.
+pub(super) fn exported(bytes: &[u8]) -> Result<BTreeSet<String>, Unreadable> {
+    let file = parse(bytes)?;
+    let syms = symbols(file.elf_section_table(), file.endian(), bytes).map_err(damaged)?;
+    Ok(syms.exported)
+}
+
 /// The symbol versions `.gnu.version_r` requires, by library.
 fn version_needs(
     sections: &SectionTable<'_, Elf>,
@@ -267,7 +274,7 @@ pub(super) fn check(
             format!(
                 "a 32-bit ELF file, not {} ({})",
                 super::describe(p),
-                p.folder
+                r.folder()
             ),
         );
         return Ok(());
@@ -287,7 +294,7 @@ pub(super) fn check(
         r.add(
             "format",
             false,
-            format!("{found}, expected ELF 64-bit LSB {want} ({})", p.folder),
+            format!("{found}, expected ELF 64-bit LSB {want} ({})", r.folder()),
         );
     }
 
@@ -434,7 +441,7 @@ fn glibc_check(
         (None, Some(v)) => (
             v.parse::<Version>()
                 .expect("a platform's glibc_max is a version"),
-            format!("the {} baseline", p.folder),
+            format!("the {} baseline", p.folder_for(opts.fmi)),
         ),
         (None, None) => ("2.17".parse().expect("a version"), "the default".into()),
     };
@@ -544,8 +551,9 @@ mod tests {
                 .collect();
             let opts = Options {
                 glibc_max: max.map(|m| m.parse().unwrap()),
+                ..Options::default()
             };
-            let mut r = Report::new(p);
+            let mut r = Report::new(p, opts.fmi);
             glibc_check(&p, &opts, &needs, &Symbols::default(), &mut r);
             r.checks.pop().unwrap()
         };

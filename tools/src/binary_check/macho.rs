@@ -1,15 +1,17 @@
 //! The Mac binary (one universal Mach-O dylib, x86_64 + arm64, for both
-//! darwin64 and aarch64-darwin: fmpy loads darwin64 on both kinds of Mac):
+//! darwin64 and aarch64-darwin, x86_64-darwin and aarch64-darwin in FMI 3.0:
+//! fmpy loads darwin64 on both kinds of Mac):
 //! the checks a shell script once made with llvm-objdump and llvm-nm,
 //! read with `object`; the page hashes of the signature stay with
 //! `scripts/cross/macho-signature.py`.
 //!
 //! - `universal`: a fat file with exactly an x86_64 and an arm64 slice;
 //! - per slice (`x86_64 ...`, `arm64 ...`): `format`, `shared-library`
-//!   (64-bit `MH_DYLIB`), `fmi2-exports` and `only-fmi2-exports` on the
-//!   export trie (what dlsym sees; older zig dropped rustc's exported
-//!   symbols list and the dylib exported every Rust symbol),
-//!   `external-symbols` (the external defined symbols: the same list),
+//!   (64-bit `MH_DYLIB`), `fmi2-exports` and `only-fmi2-exports` (`fmi3-...`
+//!   for FMI 3.0) on the export trie (what dlsym sees; older zig dropped
+//!   rustc's exported symbols list and the dylib exported every Rust
+//!   symbol), `external-symbols` (the external defined symbols: the same
+//!   list),
 //!   `no-rust-symbols`, `dylibs` (only /usr/lib/ and /System/Library/),
 //!   `thread-vars` (a non-empty `__thread_vars` and
 //!   `MH_HAS_TLV_DESCRIPTORS`: dyld never unloads such an image,
@@ -18,7 +20,7 @@
 //!   unsigned code).
 
 use super::symbols::{expected, export_checks, list, lossy, mangled_check};
-use super::{arch_name, Platform, Report, Unreadable, Version, PLATFORMS};
+use super::{arch_name, Fmi, Platform, Report, Unreadable, Version, PLATFORMS};
 use object::macho;
 use object::read::macho::{FatArch, LoadCommandVariant, MachHeader, MachOFatFile, MachOFile64};
 use object::read::macho::{MachOFatFile32, MachOFatFile64};
@@ -128,13 +130,18 @@ pub(super) fn check(p: &Platform, bytes: &[u8], r: &mut Report) -> Result<(), Un
         );
     } else {
         let what = if s.fat { "universal" } else { "thin" };
+        let why = match r.fmi {
+            Fmi::V2 => {
+                "it goes in darwin64 and aarch64-darwin: fmpy loads darwin64 on both kinds of Mac"
+            }
+            Fmi::V3 => {
+                "it goes in x86_64-darwin and aarch64-darwin, one file as in the 2.0 archive"
+            }
+        };
         r.add(
             "universal",
             false,
-            format!(
-                "a {what} {found} file, expected one universal arm64 + x86_64 dylib \
-                 (it goes in darwin64 and aarch64-darwin: fmpy loads darwin64 on both kinds of Mac)"
-            ),
+            format!("a {what} {found} file, expected one universal arm64 + x86_64 dylib ({why})"),
         );
     }
     for (arch, data) in &s.slices {
@@ -185,7 +192,7 @@ fn slice(
     } else if !fat && arch != p.arch {
         (
             false,
-            format!("a thin Mach-O {a} file, not {want} ({})", p.folder),
+            format!("a thin Mach-O {a} file, not {want} ({})", r.folder()),
         )
     } else {
         (true, format!("Mach-O 64-bit {a}"))
@@ -221,7 +228,7 @@ fn slice(
         .iter()
         .map(|x| unprefixed(x.name()))
         .collect();
-    let expected = expected();
+    let expected = expected(r.fmi);
     let missing: Vec<&&str> = expected
         .iter()
         .filter(|x| !external.contains(**x))
@@ -234,7 +241,11 @@ fn slice(
         r.add(
             format!("{prefix}external-symbols"),
             true,
-            format!("exactly the {} fmi2* functions", expected.len()),
+            format!(
+                "exactly the {} {}* functions",
+                expected.len(),
+                r.fmi.prefix()
+            ),
         );
     } else {
         r.add(
@@ -325,14 +336,18 @@ fn slice(
         Some(v) if *v <= limit => r.add(
             format!("{prefix}min-os"),
             true,
-            format!("minimum macOS {v}, not above {limit} ({})", mac.folder),
+            format!(
+                "minimum macOS {v}, not above {limit} ({})",
+                mac.folder_for(r.fmi)
+            ),
         ),
         Some(v) => r.add(
             format!("{prefix}min-os"),
             false,
             format!(
                 "minimum macOS {v}, above {limit} ({}: {})",
-                mac.folder, mac.min_os
+                mac.folder_for(r.fmi),
+                mac.min_os
             ),
         ),
         None => r.add(
@@ -374,6 +389,22 @@ fn slice(
         r.add(format!("{prefix}code-signature"), ok, detail);
     }
     Ok(())
+}
+
+/// The names the export tries of a thin or universal file hold, all
+/// slices together, as the export checks read them.
+pub(super) fn exported(bytes: &[u8]) -> Result<BTreeSet<String>, Unreadable> {
+    let mut names = BTreeSet::new();
+    for (_, data) in slices(bytes)?.slices {
+        if FileKind::parse(data) != Ok(FileKind::MachO64) {
+            continue;
+        }
+        let file = MachOFile64::<Endianness>::parse(data).map_err(damaged)?;
+        if let Some(trie) = commands(&file, data)?.trie {
+            names.extend(trie_exports(trie, &[]).map_err(Unreadable)?.0);
+        }
+    }
+    Ok(names)
 }
 
 /// A Mach-O symbol name without its leading underscore.

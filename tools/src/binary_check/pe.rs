@@ -2,9 +2,10 @@
 //! a shell script once made with MinGW objdump, read with `object`.
 //!
 //! - `format`, `shared-library`: PE32+ for AMD64, `IMAGE_FILE_DLL`;
-//! - `fmi2-exports`, `only-fmi2-exports`: the export table names exactly
-//!   the fmi2 functions (forwarders count as exported, not as functions),
-//!   each in an executable section;
+//! - `fmi2-exports`, `only-fmi2-exports` (`fmi3-...` for FMI 3.0): the
+//!   export table names exactly the functions of the version's table
+//!   (forwarders count as exported, not as functions), each in an
+//!   executable section;
 //! - `no-rust-symbols`: no mangled name exported or imported;
 //! - `imports`: the import and delay-load tables name only DLLs every
 //!   Windows 10+ has: no MinGW runtime (libgcc_s_seh-1.dll,
@@ -79,6 +80,22 @@ pub(super) fn what_is(bytes: &[u8]) -> Result<String, Unreadable> {
     ))
 }
 
+/// Every name of the export table (forwarders too).
+fn export_names(file: &PeFile64<'_>) -> Result<BTreeSet<String>, Unreadable> {
+    let mut exported = BTreeSet::new();
+    if let Some(table) = file.export_table().map_err(damaged)? {
+        for (pointer, _) in table.name_iter() {
+            exported.insert(lossy(table.name_from_pointer(pointer).map_err(damaged)?));
+        }
+    }
+    Ok(exported)
+}
+
+/// The names a PE32+ file exports, as the export checks read them.
+pub(super) fn exported(bytes: &[u8]) -> Result<BTreeSet<String>, Unreadable> {
+    export_names(&PeFile64::parse(bytes).map_err(damaged)?)
+}
+
 pub(super) fn check(
     p: &Platform,
     bytes: &[u8],
@@ -92,7 +109,7 @@ pub(super) fn check(
             format!(
                 "a 32-bit PE file (PE32), not {} ({})",
                 super::describe(p),
-                p.folder
+                r.folder()
             ),
         );
         return Ok(());
@@ -107,7 +124,7 @@ pub(super) fn check(
         r.add(
             "format",
             false,
-            format!("{found}, expected PE32+ x86_64 ({})", p.folder),
+            format!("{found}, expected PE32+ x86_64 ({})", r.folder()),
         );
     }
     let dll = header.characteristics.get(LE) & pe::IMAGE_FILE_DLL != 0;
@@ -123,12 +140,7 @@ pub(super) fn check(
 
     // Every name of the export table; the functions: those whose address
     // is in an executable section (forwarders have none).
-    let mut exported = BTreeSet::new();
-    if let Some(table) = file.export_table().map_err(damaged)? {
-        for (pointer, _) in table.name_iter() {
-            exported.insert(lossy(table.name_from_pointer(pointer).map_err(damaged)?));
-        }
-    }
+    let exported = export_names(&file)?;
     let code: Vec<(u64, u64)> = file
         .sections()
         .filter(|s| match s.flags() {

@@ -1,7 +1,8 @@
 //! The symbol checks every format shares: the exports against
-//! the FMU's function table, Rust mangling; and the lists in messages.
+//! the function table of the binary's FMI version, Rust mangling; and the
+//! lists in messages.
 
-use super::{fmi2_exports, Report};
+use super::{Fmi, Report};
 use std::collections::BTreeSet;
 
 /// At most `max` names joined by `, `, then how many more; a name longer
@@ -25,15 +26,38 @@ pub(super) fn list<S: AsRef<str>>(names: &[S], max: usize) -> String {
     out.join(", ")
 }
 
-/// The expected exports.
-pub(super) fn expected() -> BTreeSet<&'static str> {
-    fmi2_exports().collect()
+/// The expected exports of a binary of `fmi`.
+pub(super) fn expected(fmi: Fmi) -> BTreeSet<&'static str> {
+    fmi.exports().into_iter().collect()
 }
 
-/// The two export checks every format has: every fmi2 function among the
-/// exported functions (`functions`), and nothing among the exported
-/// symbols (`exported`) but them. `prefix` names the slice of a universal
-/// file, `what` the table read.
+/// The version whose `fmiXGetVersion` is among `exported`, if exactly one.
+pub(super) fn version_of<S: AsRef<str> + Ord>(exported: &BTreeSet<S>) -> Option<Fmi> {
+    let has = |v: Fmi| exported.iter().any(|e| e.as_ref() == v.version_function());
+    let mut found = Fmi::ALL.into_iter().filter(|v| has(*v));
+    match (found.next(), found.next()) {
+        (Some(v), None) => Some(v),
+        _ => None,
+    }
+}
+
+/// What a failed export check adds when the binary is one of the other
+/// FMI version: a wrong file given, not a broken one.
+fn other_version(fmi: Fmi, exported: &BTreeSet<String>) -> String {
+    match version_of(exported) {
+        Some(found) if found != fmi => format!(
+            " (it exports {}: an {found} binary, not {fmi})",
+            found.version_function()
+        ),
+        _ => String::new(),
+    }
+}
+
+/// The two export checks every format has: every function of the version's
+/// table among the exported functions (`functions`), and nothing among the
+/// exported symbols (`exported`) but them. `prefix` names the slice of a
+/// universal file, `what` the table read; the checks are named by the
+/// version (`fmi2-exports`, `only-fmi3-exports`).
 pub(super) fn export_checks(
     r: &mut Report,
     prefix: &str,
@@ -41,7 +65,9 @@ pub(super) fn export_checks(
     exported: &BTreeSet<String>,
     functions: &BTreeSet<String>,
 ) {
-    let expected = expected();
+    let fmi = r.fmi;
+    let v = fmi.prefix();
+    let expected = expected(fmi);
     let missing: Vec<String> = expected
         .iter()
         .filter(|e| !functions.contains(**e))
@@ -56,20 +82,19 @@ pub(super) fn export_checks(
     let n = expected.len();
     if missing.is_empty() {
         r.add(
-            format!("{prefix}fmi2-exports"),
+            format!("{prefix}{v}-exports"),
             true,
-            format!(
-                "{what}: all {n} fmi2* functions of the FMU's table, defined functions in code"
-            ),
+            format!("{what}: all {n} {v}* functions of the FMU's table, defined functions in code"),
         );
     } else {
         r.add(
-            format!("{prefix}fmi2-exports"),
+            format!("{prefix}{v}-exports"),
             false,
             format!(
-                "{what}: {} of the {n} fmi2* functions not exported: {}",
+                "{what}: {} of the {n} {v}* functions not exported: {}{}",
                 missing.len(),
-                list(&missing, 8)
+                list(&missing, 8),
+                other_version(fmi, exported)
             ),
         );
     }
@@ -79,13 +104,13 @@ pub(super) fn export_checks(
         .collect();
     if extra.is_empty() {
         r.add(
-            format!("{prefix}only-fmi2-exports"),
+            format!("{prefix}only-{v}-exports"),
             true,
-            format!("{what}: {} symbols, all fmi2*", exported.len()),
+            format!("{what}: {} symbols, all {v}*", exported.len()),
         );
     } else {
         r.add(
-            format!("{prefix}only-fmi2-exports"),
+            format!("{prefix}only-{v}-exports"),
             false,
             format!(
                 "{what}: {} exported: {}",
@@ -159,6 +184,25 @@ mod tests {
         assert!(!is_rust_mangled("fmi2DoStep"));
         assert!(!is_rust_mangled("_R"));
         assert!(!is_rust_mangled("__cxa_finalize"));
+    }
+
+    #[test]
+    fn the_version_is_that_of_the_one_get_version() {
+        let set =
+            |names: &[&str]| -> BTreeSet<String> { names.iter().map(|n| n.to_string()).collect() };
+        assert_eq!(version_of(&set(&["fmi3GetVersion", "x"])), Some(Fmi::V3));
+        assert_eq!(version_of(&set(&["fmi2GetVersion"])), Some(Fmi::V2));
+        assert_eq!(
+            version_of(&set(&["fmi2GetVersion", "fmi3GetVersion"])),
+            None
+        );
+        assert_eq!(version_of(&set(&["fmi3DoStep"])), None);
+        let text = other_version(Fmi::V3, &set(&["fmi2GetVersion"]));
+        assert_eq!(
+            text,
+            " (it exports fmi2GetVersion: an FMI 2.0 binary, not FMI 3.0)"
+        );
+        assert_eq!(other_version(Fmi::V2, &set(&["fmi2GetVersion"])), "");
     }
 
     #[test]
