@@ -7,6 +7,12 @@ cd "$(dirname "$0")/.."
 
 target="${CARGO_TARGET_DIR:-target}"
 fmu=target/fmu/SmaBipennateActuator.fmu
+fmu3=target/fmu/SmaBipennateActuator-fmi3.fmu
+# One generation date for both descriptions (and the same as a rebuild's):
+# the commit's time, unless the caller pins another.
+if [ -z "${SOURCE_DATE_EPOCH:-}" ] && epoch=$(git log -1 --format=%ct 2>/dev/null); then
+    export SOURCE_DATE_EPOCH=$epoch
+fi
 
 # Each step's wall time, printed as it ends and all together at the end.
 times=()
@@ -54,7 +60,7 @@ step "hardening slices: seeded call-sequence fuzzing, valgrind memcheck"
 bash scripts/fuzz.sh 10000
 bash scripts/memcheck.sh 200
 
-step "build, check and package the FMU"
+step "build, check and package the FMUs (FMI 2.0 and 3.0)"
 cargo build --release
 # Every check of the FMU binary (sma-actuator check-binary, the checks of
 # tools/src/binary_check): only the fmi2* symbols exported, NEEDED, NODELETE,
@@ -63,13 +69,16 @@ cargo build --release
 host_glibc=$(getconf GNU_LIBC_VERSION 2>/dev/null | awk '{print $2}' || true)
 [ -n "$host_glibc" ] || host_glibc=$(ldd --version | head -n 1 | grep -oE '[0-9]+\.[0-9]+$')
 "$target/release/sma-actuator" check-binary "$target/release/libsma_actuator.so" --glibc-max "$host_glibc"
+"$target/release/sma-actuator" check-binary "$target/release/libsma_actuator_fmi3.so" --fmi-version 3 \
+    --glibc-max "$host_glibc"
 if [ "$cross" -eq 1 ]; then
     # Built, stripped and checked (exports, glibc <= 2.17, imports, Mac
     # slices and signature) into $target/fmu-binaries/binaries/<platform>/.
     step "cross builds: linux64 (glibc 2.17), win64, aarch64-linux, darwin"
     SMA_ACTUATOR_BIN="$target/release/sma-actuator" bash scripts/cross/build-fmu-binaries.sh
-    step "paper protocol on linux64, win64 (wine), aarch64-linux (qemu): same bits"
-    bash scripts/cross/run-paper-platforms.sh "$target/fmu-binaries/binaries"
+    step "paper protocol, FMI 2.0 and 3.0, on linux64, win64 (wine), aarch64-linux (qemu): same bits"
+    bash scripts/cross/run-paper-platforms.sh "$target/fmu-binaries/binaries" \
+        "$target/fmu-binaries/binaries-fmi3"
     step "the FMI Rust tests on the shipped linux64 .so (zigbuilt, glibc 2.17)"
     # The suites (modules) of tests/fmi/ run here: bad_calls, derivatives,
     # guard_rails, lifecycle, me_calls, me_run, state, state_machine (the
@@ -79,41 +88,37 @@ if [ "$cross" -eq 1 ]; then
         cargo test --workspace --profile fast-release --test fmi --test fmi_reload -- \
         --skip foreign_pointers:: --skip getters:: --skip golden_state:: --skip me_limits:: \
         --skip me_load:: --skip readme_variables:: --skip signatures:: --skip support_rng::
-    step "the package's Rust tests for win64 under wine"
+    step "the packages' Rust tests (FMI 2.0 and 3.0) for win64 under wine"
     bash scripts/cross/test-win64-wine.sh
-    step "package every platform"
+    step "package every platform, both archives"
     "$target/release/sma-actuator" package --binaries "$target/fmu-binaries/binaries" --out "$fmu"
+    "$target/release/sma-actuator" package --fmi-version 3 \
+        --binaries "$target/fmu-binaries/binaries-fmi3" --out "$fmu3"
 else
     "$target/release/sma-actuator" package --so "$target/release/libsma_actuator.so" \
         --glibc-max "$host_glibc" --out "$fmu"
+    "$target/release/sma-actuator" package --fmi-version 3 \
+        --so "$target/release/libsma_actuator_fmi3.so" --glibc-max "$host_glibc" --out "$fmu3"
 fi
 
 
 step "cross-check tree (target/cross-check)"
 PATH="$PWD/.venv/bin:$PATH" bash scripts/cross/cross-check.sh "$fmu" target/cross-check "$target/release/sma-actuator"
 
-# The FMI 3.0 description from the same interface (its binary is to come);
-# tests/python/test_fmi3_description.py checks it against the 3.0 schema.
-step "FMI 3.0 modelDescription.xml ($target/fmi3)"
-mkdir -p "$target/fmi3"
-cargo run --quiet --profile fast-release -p sma-codegen --example fmi3_description -- \
-    "$target/fmi3/modelDescription.xml"
-
 # On the packaged .fmu: with the cross part, its linux64 binary is the
 # zigbuilt glibc-2.17 .so that ships.
 step "pytest tests/python"
-SMA_ACTUATOR_BIN="$target/release/sma-actuator" SMA_ACTUATOR_FMU="$fmu" \
-    SMA_FMI3_DESCRIPTION="$target/fmi3/modelDescription.xml" \
+SMA_ACTUATOR_BIN="$target/release/sma-actuator" SMA_ACTUATOR_FMU="$fmu" SMA_ACTUATOR_FMU3="$fmu3" \
     SMA_CROSS_CHECK_DIR=target/cross-check .venv/bin/python -m pytest tests/python
 
 # A second, independent importer: fmi-sim (crates.io, the rust-fmi project)
 # runs the .fmu in Co-Simulation and Model Exchange; .ci/run installs it into
 # $target/tools. Skipped without it, except under CI.
-step "second importer: fmi-sim, CS and ME (tests/python/fmi_sim_check.py)"
+step "second importer: fmi-sim, CS and ME, both archives (tests/python/fmi_sim_check.py)"
 fmi_sim="${FMI_SIM:-$target/tools/bin/fmi-sim}"
 if [ -x "$fmi_sim" ]; then
     SMA_FMI_SIM="$fmi_sim" SMA_ACTUATOR_BIN="$target/release/sma-actuator" SMA_ACTUATOR_FMU="$fmu" \
-        .venv/bin/python -m pytest tests/python/fmi_sim_check.py
+        SMA_ACTUATOR_FMU3="$fmu3" .venv/bin/python -m pytest tests/python/fmi_sim_check.py
 elif [ -n "${CI:-}" ]; then
     echo "CI is set: fmi-sim is required at $fmi_sim (.ci/run installs it)" >&2
     exit 1

@@ -56,5 +56,5 @@ if [ -n "$wineserver" ]; then
     trap '"$wineserver" -k 2>/dev/null || true' EXIT
 fi
 /usr/bin/time -f "test-win64-wine: wall %e s, CPU %U s user + %S s sys" \
-    nice cargo test -p sma-actuator --release --target x86_64-pc-windows-gnu \
+    nice cargo test -p sma-actuator -p sma-actuator-fmi3 --release --target x86_64-pc-windows-gnu \
     --manifest-path "$manifest" "${args[@]}"

@@ -1,15 +1,8 @@
-"""The FMI 3.0 modelDescription.xml, written from the same
-modelDescription/variables.toml as the 2.0 one (and carried by
-SmaBipennateActuator-fmi3.fmu): valid against fmpy's FMI 3.0 schema, no
-problem by fmpy's checks (variable names, model structure), and the same
-variables as the 2.0 archive: names, value references, units, descriptions,
-start values.
-
-scripts/test.sh writes it (`cargo run -p sma-codegen --example
-fmi3_description`) and passes its path as SMA_FMI3_DESCRIPTION; without it
-the tests skip, except under CI."""
-
-import os
+"""The FMI 3.0 modelDescription.xml of SmaBipennateActuator-fmi3.fmu,
+written from the same modelDescription/variables.toml as the 2.0 one:
+valid against fmpy's FMI 3.0 schema, no problem by fmpy's checks (variable
+names, model structure), and the same variables as the 2.0 archive: names,
+value references, units, descriptions, start values."""
 
 import pytest
 from fmpy import read_model_description
@@ -20,13 +13,10 @@ import driver
 
 @pytest.fixture(scope="module")
 def fmi3():
-    path = os.environ.get("SMA_FMI3_DESCRIPTION")
-    if not path or not os.path.isfile(path):
-        msg = "no FMI 3.0 description (SMA_FMI3_DESCRIPTION; scripts/test.sh writes it)"
-        if os.environ.get("CI"):
-            pytest.fail(f"CI is set: {msg}")
-        pytest.skip(msg)
-    return read_model_description(path, validate=True)  # the FMI 3.0 XSD
+    path = driver.FMU3
+    if not path.is_file():
+        pytest.fail(f"{path} is missing: build it with `sma-actuator package --fmi-version 3`")
+    return read_model_description(str(path), validate=True)  # the FMI 3.0 XSD
 
 
 def test_the_description_has_no_problem_by_fmpys_checks(fmi3):

@@ -34,10 +34,12 @@ enum Command {
     /// Table 1), print the per-cycle table beside the paper's figures, and
     /// write a CSV time series and a PNG plot.
     Simulate(simulate::SimulateArgs),
-    /// Build the FMI 2.0 archive SmaBipennateActuator.fmu (Co-Simulation and Model Exchange).
+    /// Build an archive (Co-Simulation and Model Exchange): FMI 2.0
+    /// SmaBipennateActuator.fmu, or with --fmi-version 3 the FMI 3.0
+    /// SmaBipennateActuator-fmi3.fmu.
     Package(package_cmd::PackageArgs),
     /// Check an FMU binary (.so, .dll, universal .dylib): format and machine,
-    /// exactly the fmi2* functions exported, glibc ceiling, NEEDED/imported
+    /// exactly the fmi2* (or fmi3*) functions exported, glibc ceiling, NEEDED/imported
     /// libraries, NODELETE, the Mac slices; exit 1 if a check fails, 2 if
     /// the file cannot be read or is no ELF, PE or Mach-O file.
     CheckBinary(check_binary::CheckBinaryArgs),
