@@ -151,6 +151,9 @@ fn run3(early_return: bool, events: bool) -> (f64, f64) {
 /// (wall s per step, allocations per step) of one run.
 type Figures = (f64, f64);
 
+/// One row's run.
+type Run = Box<dyn Fn() -> Figures>;
+
 fn per_step(start: Instant, allocs: u64) -> (f64, f64) {
     let n = STEPS as f64;
     let wall = start.elapsed().as_secs_f64() / n;
@@ -171,7 +174,7 @@ fn best(run: impl Fn() -> (f64, f64)) -> (f64, f64) {
 fn main() {
     println!("paper protocol, {STEPS} steps of {H} s, best of three");
     println!("{:<42} {:>12} {:>12}", "", "wall/step", "allocs/step");
-    let rows: [(&str, Box<dyn Fn() -> Figures>); 4] = [
+    let rows: [(&str, Run); 4] = [
         ("FMI 2.0 fmi2DoStep", Box::new(run2)),
         ("FMI 3.0 fmi3DoStep", Box::new(|| run3(false, false))),
         (
