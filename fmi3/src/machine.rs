@@ -16,7 +16,7 @@
 //! with a message. Co-Simulation has Event Mode when the importer uses it
 //! (eventModeUsed): fmi3EnterEventMode from Step Mode, fmi3EnterStepMode back.
 
-use sma_instance::machine::{Flavour, Function, Interface, Mode};
+use sma_instance::machine::{Flavour, Interface, Mode};
 use std::borrow::Cow;
 
 const I: u16 = Mode::Instantiated.bit();
@@ -38,60 +38,13 @@ const INITIALIZED: u16 = SM | EM | CTM;
 /// Where the model equations may be evaluated (ME).
 const EVALUABLE: u16 = INIT | EM | CTM | T | E;
 
-/// The one table of the FMI 3.0 functions: every exported function, its
-/// interface and, for those that take an instance, its allowed states.
-/// It generates [`Call`], its masks, [`FUNCTIONS`] (what the binary
-/// exports) and the names in messages.
-macro_rules! fmi3_functions {
-    (
-        without an instance: $($free:ident),* ;
-        $($call:ident : $iface:ident, $mask:expr ;)*
-    ) => {
-        /// The FMI 3.0 functions that take an instance.
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        pub enum Call {
-            $($call,)*
-        }
-
-        impl Call {
-            /// Every call, in the table's order.
-            pub const ALL: &'static [Call] = &[$(Call::$call,)*];
-
-            /// The states in which the standard allows this call.
-            pub const fn allowed(self) -> u16 {
-                match self {
-                    $(Call::$call => $mask,)*
-                }
-            }
-
-            /// The interface the function belongs to; `None`: both.
-            pub const fn interface(self) -> Option<Interface> {
-                match self {
-                    $(Call::$call => fmi3_functions!(@iface $iface),)*
-                }
-            }
-
-            /// The C function's name, e.g. `fmi3DoStep`.
-            pub const fn name(self) -> &'static str {
-                match self {
-                    $(Call::$call => concat!("fmi3", stringify!($call)),)*
-                }
-            }
-        }
-
-        /// Every function the FMU binary exports (and nothing else), with
-        /// its interface (`None`: both).
-        pub const FUNCTIONS: &[(&str, Option<Interface>)] = &[
-            $((concat!("fmi3", stringify!($free)), None),)*
-            $((concat!("fmi3", stringify!($call)), fmi3_functions!(@iface $iface)),)*
-        ];
-    };
-    (@iface Both) => { None };
-    (@iface CoSimulation) => { Some(Interface::CoSimulation) };
-    (@iface ModelExchange) => { Some(Interface::ModelExchange) };
-}
-
-fmi3_functions! {
+// The one table of the FMI 3.0 functions (`sma_instance::function_table`):
+// every exported function, its interface and, for those that take an
+// instance, its allowed states.
+sma_instance::function_table! {
+    prefix: "fmi3";
+    after_discard: after_discard;
+    state_name: state_name;
     without an instance: GetVersion, InstantiateModelExchange, InstantiateCoSimulation,
         InstantiateScheduledExecution, FreeInstance;
     SetDebugLogging: Both, SETTABLE;
@@ -166,37 +119,17 @@ fmi3_functions! {
     ActivateModelPartition: Both, SETTABLE;
 }
 
-impl Function for Call {
-    fn name(self) -> &'static str {
-        Call::name(self)
-    }
-
-    fn allowed(self) -> u16 {
-        Call::allowed(self)
-    }
-
-    fn interface(self) -> Option<Interface> {
-        Call::interface(self)
-    }
-
-    /// A discarded step leaves the FMU where it was (Step Mode).
-    fn after_discard(self) -> Option<Mode> {
-        None
-    }
-
-    fn state_name(mode: Mode) -> &'static str {
-        match mode {
-            Mode::StepComplete => "StepMode",
-            Mode::Error => "Terminated (after an error)",
-            other => other.name(),
-        }
-    }
+/// A discarded step leaves the FMU where it was (Step Mode).
+fn after_discard(_: Call) -> Option<Mode> {
+    None
 }
 
-impl Call {
-    /// Whether the call is allowed in `mode`.
-    pub const fn allowed_in(self, mode: Mode) -> bool {
-        self.allowed() & mode.bit() != 0
+/// The 3.0 standard's names of the states.
+fn state_name(mode: Mode) -> &'static str {
+    match mode {
+        Mode::StepComplete => "StepMode",
+        Mode::Error => "Terminated (after an error)",
+        other => other.name(),
     }
 }
 

@@ -10,7 +10,7 @@
 //! either kind are checked by the same table. A function of one interface
 //! only ([`Call::interface`]) is refused on an instance of the other.
 
-use sma_instance::machine::{Flavour, Function};
+use sma_instance::machine::Flavour;
 pub use sma_instance::machine::{Interface, Mode};
 use std::borrow::Cow;
 
@@ -33,64 +33,16 @@ const READABLE: u16 = INIT | SC | SF | SCAN | T | E | EM | CTM;
 /// Where values may be written (Real inputs also in Continuous-Time Mode).
 const WRITABLE: u16 = I | INIT | SC | EM;
 
-/// The one table of the FMI 2.0 functions: every exported function with
-/// its interface (`Both`, `CoSimulation`, `ModelExchange`) and, for those
-/// that take an instance, the states the standard allows it in (FMI 2.0.4
-/// section 4.2.4 for Co-Simulation, 3.2.3 for Model Exchange). It generates
-/// [`Call`] and its masks, [`FUNCTIONS`] (what the binary exports, checked by
-/// `sma-actuator check-binary` and the packaging) and the names in messages.
-/// The `extern "C"` glue in `ffi` is one function per row; the fuzzer keeps
-/// its own copy of the masks on purpose (it checks these).
-macro_rules! fmi2_functions {
-    (
-        without an instance: $($free:ident),* ;
-        $($call:ident : $iface:ident, $mask:expr ;)*
-    ) => {
-        /// The FMI functions that take an instance.
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        pub enum Call {
-            $($call,)*
-        }
-
-        impl Call {
-            /// Every call, in the table's order.
-            pub const ALL: &'static [Call] = &[$(Call::$call,)*];
-
-            /// The states in which the standard allows this call.
-            pub const fn allowed(self) -> u16 {
-                match self {
-                    $(Call::$call => $mask,)*
-                }
-            }
-
-            /// The interface the function belongs to; `None`: both.
-            pub const fn interface(self) -> Option<Interface> {
-                match self {
-                    $(Call::$call => fmi2_functions!(@iface $iface),)*
-                }
-            }
-
-            /// The C function's name, e.g. `fmi2DoStep`.
-            pub const fn name(self) -> &'static str {
-                match self {
-                    $(Call::$call => concat!("fmi2", stringify!($call)),)*
-                }
-            }
-        }
-
-        /// Every function the FMU binary exports (and nothing else), with
-        /// its interface (`None`: both).
-        pub const FUNCTIONS: &[(&str, Option<Interface>)] = &[
-            $((concat!("fmi2", stringify!($free)), None),)*
-            $((concat!("fmi2", stringify!($call)), fmi2_functions!(@iface $iface)),)*
-        ];
-    };
-    (@iface Both) => { None };
-    (@iface CoSimulation) => { Some(Interface::CoSimulation) };
-    (@iface ModelExchange) => { Some(Interface::ModelExchange) };
-}
-
-fmi2_functions! {
+// The one table of the FMI 2.0 functions (`sma_instance::function_table`):
+// every exported function with its interface and, for those that take an
+// instance, the states the standard allows it in (FMI 2.0.4 section 4.2.4
+// for Co-Simulation, 3.2.3 for Model Exchange). The `extern "C"` glue in
+// `ffi` is one function per row; the fuzzer keeps its own copy of the
+// masks on purpose (it checks these).
+sma_instance::function_table! {
+    prefix: "fmi2";
+    after_discard: after_discard;
+    state_name: Mode::name;
     without an instance: GetTypesPlatform, GetVersion, Instantiate;
     SetDebugLogging: Both, ANY_BUT_BUSY | SIP;
     FreeInstance: Both, ANY_BUT_BUSY;
@@ -135,33 +87,9 @@ fmi2_functions! {
     CompletedIntegratorStep: ModelExchange, CTM;
 }
 
-impl Function for Call {
-    fn name(self) -> &'static str {
-        Call::name(self)
-    }
-
-    fn allowed(self) -> u16 {
-        Call::allowed(self)
-    }
-
-    fn interface(self) -> Option<Interface> {
-        Call::interface(self)
-    }
-
-    fn after_discard(self) -> Option<Mode> {
-        (self == Call::DoStep).then_some(Mode::StepFailed)
-    }
-
-    fn state_name(mode: Mode) -> &'static str {
-        mode.name()
-    }
-}
-
-impl Call {
-    /// Whether the call is allowed in `mode`.
-    pub const fn allowed_in(self, mode: Mode) -> bool {
-        self.allowed() & mode.bit() != 0
-    }
+/// A discarded fmi2DoStep leaves the instance in StepFailed.
+fn after_discard(call: Call) -> Option<Mode> {
+    (call == Call::DoStep).then_some(Mode::StepFailed)
 }
 
 /// The names of the states in a mask, for messages.

@@ -119,3 +119,92 @@ pub struct Flavour {
     /// instance's texts name the 2.0 functions).
     pub wording: fn(&str) -> Cow<'_, str>,
 }
+
+/// A version's one table of FMI functions: every exported function with its
+/// interface (`Both`, `CoSimulation`, `ModelExchange`) and, for those that
+/// take an instance, the states the standard allows it in. It generates the
+/// version's `Call` (its `ALL`, masks, interfaces, C names, `allowed_in`),
+/// `FUNCTIONS` (what the binary exports, checked by `sma-actuator
+/// check-binary` and the packaging) and `Call`'s [`Function`] impl, with the
+/// version's `after_discard` (fn(Call) -> Option<Mode>) and `state_name`
+/// (fn(Mode) -> &'static str). Used by `sma_actuator::fmi2::machine` and
+/// `sma_actuator_fmi3::machine`, each in scope of `Interface` and `Mode`.
+#[macro_export]
+macro_rules! function_table {
+    (
+        prefix: $prefix:literal;
+        after_discard: $after:path;
+        state_name: $names:path;
+        without an instance: $($free:ident),* ;
+        $($call:ident : $iface:ident, $mask:expr ;)*
+    ) => {
+        /// The FMI functions that take an instance.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum Call {
+            $($call,)*
+        }
+
+        impl Call {
+            /// Every call, in the table's order.
+            pub const ALL: &'static [Call] = &[$(Call::$call,)*];
+
+            /// The states in which the standard allows this call.
+            pub const fn allowed(self) -> u16 {
+                match self {
+                    $(Call::$call => $mask,)*
+                }
+            }
+
+            /// The interface the function belongs to; `None`: both.
+            pub const fn interface(self) -> Option<Interface> {
+                match self {
+                    $(Call::$call => $crate::function_table!(@iface $iface),)*
+                }
+            }
+
+            /// The C function's name, e.g. `fmi2DoStep`.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $(Call::$call => concat!($prefix, stringify!($call)),)*
+                }
+            }
+
+            /// Whether the call is allowed in `mode`.
+            pub const fn allowed_in(self, mode: Mode) -> bool {
+                self.allowed() & mode.bit() != 0
+            }
+        }
+
+        impl $crate::machine::Function for Call {
+            fn name(self) -> &'static str {
+                Call::name(self)
+            }
+
+            fn allowed(self) -> u16 {
+                Call::allowed(self)
+            }
+
+            fn interface(self) -> Option<Interface> {
+                Call::interface(self)
+            }
+
+            fn after_discard(self) -> Option<Mode> {
+                $after(self)
+            }
+
+            fn state_name(mode: Mode) -> &'static str {
+                $names(mode)
+            }
+        }
+
+        /// Every function the FMU binary exports (and nothing else), with
+        /// its interface (`None`: both).
+        pub const FUNCTIONS: &[(&str, Option<Interface>)] = &[
+            $((concat!($prefix, stringify!($free)), None),)*
+            $((concat!($prefix, stringify!($call)), $crate::function_table!(@iface $iface)),)*
+        ];
+    };
+    (@iface Both) => { None };
+    (@iface CoSimulation) => { Some(Interface::CoSimulation) };
+    (@iface ModelExchange) => { Some(Interface::ModelExchange) };
+}

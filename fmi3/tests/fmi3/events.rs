@@ -29,10 +29,16 @@ fn branch(f: &Fmu) -> i32 {
 
 /// The event iteration an importer runs after eventHandlingNeeded.
 fn handle_event(f: &Fmu) {
+    assert_eq!(unsafe { fmi3EnterEventMode(f.handle) }, fmi3OK);
+    settle(f);
+}
+
+/// In Event Mode: the discrete states updated until none needs it, then
+/// back to Step Mode.
+fn settle(f: &Fmu) {
     let (mut again, mut stop, mut nominals, mut values, mut defined, mut next) =
         (1, 0, 0, 0, 0, 0.0);
     unsafe {
-        assert_eq!(fmi3EnterEventMode(f.handle), fmi3OK);
         while again != 0 {
             let s = fmi3UpdateDiscreteStates(
                 f.handle,
@@ -74,7 +80,7 @@ fn branch_changes(h: f64, stop: f64) -> Vec<f64> {
 #[test]
 fn the_protocol_returns_at_every_branch_switch() {
     let events = Fmu::co_simulation_handling("events", true, true).initialized();
-    handle_event_at_start(&events);
+    settle(&events); // initialized: in Event Mode
     let plain = Fmu::co_simulation("events-plain").initialized();
     let h = 0.5;
     let mut switches = Vec::new();
@@ -122,29 +128,10 @@ fn the_protocol_returns_at_every_branch_switch() {
     println!("{} switches: {switches:?}", switches.len());
 }
 
-/// After initialization a Co-Simulation instance with Event Mode is in it.
-fn handle_event_at_start(f: &Fmu) {
-    let (mut again, mut stop, mut nominals, mut values, mut defined, mut next) =
-        (0, 0, 0, 0, 0, 0.0);
-    unsafe {
-        let s = fmi3UpdateDiscreteStates(
-            f.handle,
-            &mut again,
-            &mut stop,
-            &mut nominals,
-            &mut values,
-            &mut defined,
-            &mut next,
-        );
-        assert_eq!(s, fmi3OK);
-        assert_eq!(fmi3EnterStepMode(f.handle), fmi3OK);
-    }
-}
-
 #[test]
 fn without_early_return_a_switch_in_the_step_is_reported_at_its_end() {
     let f = Fmu::co_simulation_handling("events-late", false, true).initialized();
-    handle_event_at_start(&f);
+    settle(&f); // initialized: in Event Mode
     assert_eq!(f.set(vr::VOLTAGE, 7.0), fmi3OK);
     let step = f.step_full(0.0, 10.0);
     assert_eq!(step.status, fmi3OK);
