@@ -1,8 +1,9 @@
 //! The FMI 3.0 description (`sma-codegen` reads
 //! `modelDescription/variables.toml`): writes into OUT_DIR
 //! `modelDescription.xml` (3.0, with the instantiationToken the
-//! `sma-instance` table carries too) and `indicators.rs`, the value
-//! references of the event indicators that are variables of their own.
+//! `sma-instance` table carries too), `indicators.rs`, the value
+//! references of the event indicators that are variables of their own, and
+//! `words.rs`, the 3.0 names for the 2.0 ones in the instance's messages.
 
 use std::path::PathBuf;
 
@@ -27,6 +28,16 @@ fn main() {
         own.join(", ")
     );
     sma_codegen::write(&out.join("indicators.rs"), &table);
+    let words: Vec<String> = (interface.fmi3_words.iter())
+        .map(|w| format!("    ({:?}, {:?}),\n", w.fmi2, w.fmi3))
+        .collect();
+    let words = format!(
+        "/// The 2.0 names in the instance's messages and their 3.0 counterparts\n\
+         /// (`[[fmi3_word]]` in modelDescription/variables.toml), in order.\n\
+         const WORDS: &[(&str, &str)] = &[\n{}];\n",
+        words.concat()
+    );
+    sma_codegen::write(&out.join("words.rs"), &words);
     keep_loaded_on_linux();
 }
 

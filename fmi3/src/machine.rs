@@ -142,39 +142,12 @@ pub static FLAVOUR: Flavour = Flavour {
     wording,
 };
 
-/// The 2.0 names in the instance's messages and their 3.0 counterparts,
-/// longest first where one name starts another.
-const WORDS: &[(&str, &str)] = &[
-    ("fmi2GetRealOutputDerivatives", "fmi3GetOutputDerivatives"),
-    ("fmi2GetReal", "fmi3GetFloat64"),
-    ("fmi2SetReal", "fmi3SetFloat64"),
-    ("fmi2GetInteger", "fmi3GetInt32"),
-    ("fmi2SetInteger", "fmi3SetInt32"),
-    ("fmi2GetFMUstate", "fmi3GetFMUState"),
-    ("fmi2SetFMUstate", "fmi3SetFMUState"),
-    ("fmi2FreeFMUstate", "fmi3FreeFMUState"),
-    ("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize"),
-    ("fmi2SerializeFMUstate", "fmi3SerializeFMUState"),
-    ("fmi2DeSerializeFMUstate", "fmi3DeserializeFMUState"),
-    ("fmi2GetDerivatives", "fmi3GetContinuousStateDerivatives"),
-    ("fmi2NewDiscreteStates", "fmi3UpdateDiscreteStates"),
-    ("fmi2SetupExperiment", "fmi3EnterInitializationMode"),
-    (
-        "fmi2GetBooleanStatus(fmi2Terminated) is now true",
-        "the run cannot go on (a smaller step does not cure it)",
-    ),
-    ("fmuGUID", "instantiationToken"),
-    (" is a Real,", " is a Float64,"),
-    (" is a Integer,", " is an Int32,"),
-    (" is a Integer", " is an Int32"),
-    (" is a Real", " is a Float64"),
-    ("fmi2", "fmi3"),
-];
+include!(concat!(env!("OUT_DIR"), "/words.rs"));
 
 /// A message of the instance in the 3.0 words (the instance's texts name
 /// the 2.0 functions and types).
 fn wording(message: &str) -> Cow<'_, str> {
-    if !message.contains("fmi2") && !message.contains(" is a ") && !message.contains("fmuGUID") {
+    if !WORDS.iter().any(|(two, _)| message.contains(two)) {
         return Cow::Borrowed(message);
     }
     let mut text = message.to_owned();

@@ -2,13 +2,25 @@
 written from the same modelDescription/variables.toml as the 2.0 one:
 valid against fmpy's FMI 3.0 schema, no problem by fmpy's checks (variable
 names, model structure), and the same variables as the 2.0 archive: names,
-value references, units, descriptions, start values."""
+value references, units, descriptions (in the 3.0 function names:
+`[[fmi3_word]]` in modelDescription/variables.toml), start values."""
+
+import tomllib
 
 import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_model_description
 
 import driver
+
+WORDS = tomllib.loads((driver.ROOT / "modelDescription/variables.toml").read_text())["fmi3_word"]
+
+
+def in_fmi3_words(text):
+    """A 2.0 text as the 3.0 description words it."""
+    for w in WORDS:
+        text = text.replace(w["fmi2"], w["fmi3"])
+    return text
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +46,8 @@ def test_every_fmi2_variable_is_there_with_the_same_attributes(fmi3):
         assert (w.valueReference, w.causality, w.variability, w.initial) == \
             (v.valueReference, v.causality, v.variability, v.initial), v.name
         assert (w.type, w.unit, w.description, w.start) == \
-            (types[v.type], v.unit, v.description, v.start), v.name
+            (types[v.type], v.unit, in_fmi3_words(v.description), v.start), v.name
+        assert "fmi2" not in w.description, v.name
 
 
 def test_both_interfaces_with_the_same_states_and_five_event_indicators(fmi3):

@@ -65,7 +65,8 @@ pub fn instantiation_token_of(interface: &spec::Interface) -> String {
     let two = serde_json::to_string(interface).expect("plain data serializes");
     let three =
         serde_json::to_string(&interface.fmi3_event_indicators).expect("plain data serializes");
-    let canonical = format!("3.0{two}{three}");
+    let words = serde_json::to_string(&interface.fmi3_words).expect("plain data serializes");
+    let canonical = format!("3.0{two}{three}{words}");
     guid_form(fnv1a(canonical.bytes()))
 }
 

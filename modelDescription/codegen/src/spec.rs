@@ -28,6 +28,29 @@ pub struct Interface {
     /// of the FMI 2.0 interface, so not of its GUID.
     #[serde(rename = "fmi3_event_indicator", default, skip_serializing)]
     pub fmi3_event_indicators: Vec<EventIndicator>,
+    /// FMI 3.0 only: the 2.0 names in the texts (descriptions, the
+    /// instance's messages) and their 3.0 counterparts, applied in order.
+    #[serde(rename = "fmi3_word", default, skip_serializing)]
+    pub fmi3_words: Vec<Word>,
+}
+
+/// One 2.0 name and the 3.0 name that replaces it in 3.0 texts.
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Word {
+    pub fmi2: String,
+    pub fmi3: String,
+}
+
+impl Interface {
+    /// `text` in the FMI 3.0 words ([`Interface::fmi3_words`], in order).
+    pub fn in_fmi3_words(&self, text: &str) -> String {
+        let mut text = text.to_owned();
+        for w in &self.fmi3_words {
+            text = text.replace(&w.fmi2, &w.fmi3);
+        }
+        text
+    }
 }
 
 /// One FMI 3.0 event indicator: an existing continuous Real variable

@@ -28,7 +28,7 @@ pub fn model_description(
         co_simulation(w, spec)?;
         unit_definitions(w, &spec.units)?;
         type_definitions(w, spec)?;
-        log_categories(w, spec)?;
+        log_categories(w, spec, str::to_owned)?;
         default_experiment(w, spec)?;
         model_variables(w, spec)?;
         model_structure(w, spec)
@@ -197,12 +197,18 @@ fn unit(w: &mut W, u: &Unit) -> io::Result<()> {
     })
 }
 
-pub(crate) fn log_categories(w: &mut W, spec: &Interface) -> io::Result<()> {
+/// The log categories, their descriptions as `words` puts them (2.0: as
+/// written, 3.0: in the 3.0 names).
+pub(crate) fn log_categories(
+    w: &mut W,
+    spec: &Interface,
+    words: impl Fn(&str) -> String,
+) -> io::Result<()> {
     element(w, "LogCategories", &vec![], |w| {
         for c in &spec.log_categories {
             let attrs = vec![
                 ("name", c.name.clone()),
-                ("description", c.description.clone()),
+                ("description", words(&c.description)),
             ];
             empty(w, "Category", &attrs)?;
         }

@@ -36,7 +36,7 @@ pub fn model_description(
         model_exchange(w, spec)?;
         co_simulation(w, spec)?;
         unit_definitions(w, &spec.units)?;
-        log_categories(w, spec)?;
+        log_categories(w, spec, |text| spec.in_fmi3_words(text))?;
         default_experiment(w, spec)?;
         model_variables(w, spec)?;
         model_structure(w, spec)
@@ -121,6 +121,11 @@ fn model_variables(w: &mut W, spec: &Interface) -> io::Result<()> {
 /// One variable: FMI 3.0 puts the type's attributes on the variable.
 fn variable(w: &mut W, spec: &Interface, v: &Variable) -> io::Result<()> {
     let mut attrs = variable_attrs(v);
+    for (name, value) in attrs.iter_mut() {
+        if *name == "description" {
+            *value = spec.in_fmi3_words(value);
+        }
+    }
     if let Some(i) = &v.initial {
         attrs.push(("initial", i.clone()));
     }

@@ -51,7 +51,8 @@ fn every_variable_keeps_its_name_reference_unit_and_description() {
             v.name
         );
         assert_eq!(attr(e, "unit"), v.unit.clone(), "{}", v.name);
-        let description = quick_xml::escape::escape(v.description.as_str()).into_owned();
+        let worded = spec.in_fmi3_words(&v.description);
+        let description = quick_xml::escape::escape(worded.as_str()).into_owned();
         assert_eq!(attr(e, "description"), Some(description), "{}", v.name);
         if let Some(state) = &v.derivative {
             let vr = spec.find(state).unwrap().vr.to_string();
