@@ -49,14 +49,34 @@ pub fn search(
     planned: impl Fn(usize),
     tick: impl Fn() + Sync,
 ) -> Outcome {
+    let characteristics = characterise_all(space, request);
+    search_given(space, request, &characteristics, planned, tick)
+}
+
+/// The characteristic of every module design of the space, in
+/// `space.modules()` order (`None`: the model failed on it). It depends on
+/// the wire, the air, the supply and the design stress, not on the
+/// damper's torques, so one serves every scale of [`largest_scale`].
+pub fn characterise_all(space: &Space, request: &Request) -> Vec<Option<Characteristic>> {
     let modules = space.modules();
-    let characteristics: Vec<Option<Characteristic>> = modules
+    modules
         .par_iter()
         .map(|m| screen::characterise(m, request).ok())
-        .collect();
+        .collect()
+}
+
+/// [`search`] with the modules' characteristics given ([`characterise_all`]).
+pub fn search_given(
+    space: &Space,
+    request: &Request,
+    characteristics: &[Option<Characteristic>],
+    planned: impl Fn(usize),
+    tick: impl Fn() + Sync,
+) -> Outcome {
+    let modules = space.modules();
     let mut outcome = Outcome::default();
     let mut survivors = Vec::new();
-    for (module, c) in modules.iter().zip(&characteristics) {
+    for (module, c) in modules.iter().zip(characteristics) {
         let wirings = space.wirings(request.supply_voltage, module_max_voltage(module, request));
         let per_module = wirings.len() * space.levers();
         outcome.candidates += per_module;
@@ -198,12 +218,13 @@ pub fn largest_scale(
     floor: f64,
     steps: u32,
 ) -> Option<(f64, Outcome)> {
+    let characteristics = characterise_all(space, request);
     let at = |scale: f64| {
         let mut r = *request;
         r.damper.torque_closed *= scale;
         r.damper.torque_open *= scale;
         r.damper.friction *= scale;
-        let o = search(space, &r, |_| {}, || {});
+        let o = search_given(space, &r, &characteristics, |_| {}, || {});
         (!o.feasible().is_empty()).then_some(o)
     };
     let mut hi = 1.0f64;
