@@ -7,7 +7,7 @@
 use sma_instance::instance::Instance;
 use sma_instance::outcome::{Failure, Outcome};
 use sma_instance::types::ValueReference;
-use sma_instance::variables::NUMBER_OF_EVENT_INDICATORS;
+use sma_instance::variables::{vr, NUMBER_OF_EVENT_INDICATORS};
 
 include!(concat!(env!("OUT_DIR"), "/indicators.rs"));
 
@@ -23,7 +23,9 @@ pub fn scalars(n_value_references: usize, n_values: usize) -> Outcome {
 }
 
 /// fmi3GetFloat64: the instance's Real variables and the event indicators
-/// of their own (`OWN_INDICATORS`), in one call; all or nothing.
+/// of their own (`OWN_INDICATORS`), in one call, all or nothing, the model
+/// evaluated once: the indicators' places are read as `time` (always
+/// readable) and then overwritten.
 pub fn get_float64(i: &Instance, vrs: &[ValueReference], out: &mut [f64]) -> Outcome {
     let own = |vr: ValueReference| OWN_INDICATORS.iter().find(|(v, _)| *v == vr);
     if !vrs.iter().any(|&vr| own(vr).is_some()) {
@@ -31,14 +33,16 @@ pub fn get_float64(i: &Instance, vrs: &[ValueReference], out: &mut [f64]) -> Out
     }
     let mut indicators = [0.0; NUMBER_OF_EVENT_INDICATORS];
     i.get_event_indicators(&mut indicators)?;
-    let mut values = vec![0.0; vrs.len()];
-    for (k, &vr) in vrs.iter().enumerate() {
-        match own(vr) {
-            Some(&(_, index)) => values[k] = indicators[index],
-            None => i.get_real(&[vr], &mut values[k..=k])?,
+    let reals: Vec<ValueReference> = vrs
+        .iter()
+        .map(|&vr| if own(vr).is_some() { vr::TIME } else { vr })
+        .collect();
+    i.get_real(&reals, out)?;
+    for (value, &vr) in out.iter_mut().zip(vrs) {
+        if let Some(&(_, index)) = own(vr) {
+            *value = indicators[index];
         }
     }
-    out.copy_from_slice(&values);
     Ok(())
 }
 

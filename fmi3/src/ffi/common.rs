@@ -10,7 +10,7 @@ use sma_instance::glue::{c_str, guard, null, out, slice, slice_mut};
 use sma_instance::instance::{Instance, Request};
 use sma_instance::logger::Sink;
 use sma_instance::machine::Interface;
-use sma_instance::outcome::Failure;
+use sma_instance::outcome::{Failure, Outcome};
 use sma_instance::Handles;
 use std::ffi::CStr;
 use std::panic::catch_unwind;
@@ -253,17 +253,31 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
 
 // ---------------------------------------------------------- derivatives
 
-/// The seed and the sensitivity have one element per scalar they run
-/// over: `(given, needed)` for each.
-fn counts(seed: (usize, usize), sensitivity: (usize, usize)) -> Result<(), Failure> {
-    if seed.0 == seed.1 && sensitivity.0 == sensitivity.1 {
-        return Ok(());
+/// (unknowns, knowns, seed, sensitivity) of a derivative call.
+type JacobianArguments<'a> = (&'a [u32], &'a [u32], &'a [f64], &'a mut [f64]);
+
+/// The arguments of fmi3GetDirectionalDerivative and
+/// fmi3GetAdjointDerivative as slices: (unknowns, knowns, seed,
+/// sensitivity). The seed and the sensitivity have one element per scalar
+/// they run over, `seed_over` and `sensitivity_over` of them.
+unsafe fn jacobian_arguments<'a>(
+    (unknowns, n_unknowns): (*const fmi3ValueReference, size_t),
+    (knowns, n_knowns): (*const fmi3ValueReference, size_t),
+    (seed, n_seed, seed_over): (*const fmi3Float64, size_t, size_t),
+    (sensitivity, n_sensitivity, sensitivity_over): (*mut fmi3Float64, size_t, size_t),
+) -> Outcome<JacobianArguments<'a>> {
+    if n_seed != seed_over || n_sensitivity != sensitivity_over {
+        return Err(Failure::error(format!(
+            "nSeed = {n_seed} (needed: {seed_over}) and nSensitivity = {n_sensitivity} (needed: \
+             {sensitivity_over}): every variable of this FMU is a scalar, one element each"
+        )));
     }
-    Err(Failure::error(format!(
-        "nSeed = {} (needed: {}) and nSensitivity = {} (needed: {}): every variable of this FMU \
-         is a scalar, one element each",
-        seed.0, seed.1, sensitivity.0, sensitivity.1
-    )))
+    Ok((
+        slice(unknowns, n_unknowns, "unknowns[]")?,
+        slice(knowns, n_knowns, "knowns[]")?,
+        slice(seed, n_seed, "seed[]")?,
+        slice_mut(sensitivity, n_sensitivity, "sensitivity[]")?,
+    ))
 }
 
 #[no_mangle]
@@ -279,12 +293,13 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     nSensitivity: size_t,
 ) -> fmi3Status {
     guard(instance, Call::GetDirectionalDerivative, |i| {
-        counts((nSeed, nKnowns), (nSensitivity, nUnknowns))?;
-        let unknowns = slice(unknowns, nUnknowns, "unknowns[]")?;
-        let knowns = slice(knowns, nKnowns, "knowns[]")?;
-        let seed = slice(seed, nSeed, "seed[]")?;
-        let sensitivity = slice_mut(sensitivity, nSensitivity, "sensitivity[]")?;
-        i.directional_derivative(unknowns, knowns, seed, sensitivity)
+        let (u, k, seed, out) = jacobian_arguments(
+            (unknowns, nUnknowns),
+            (knowns, nKnowns),
+            (seed, nSeed, nKnowns),
+            (sensitivity, nSensitivity, nUnknowns),
+        )?;
+        i.directional_derivative(u, k, seed, out)
     })
 }
 
@@ -302,11 +317,12 @@ pub unsafe extern "C" fn fmi3GetAdjointDerivative(
     nSensitivity: size_t,
 ) -> fmi3Status {
     guard(instance, Call::GetAdjointDerivative, |i| {
-        counts((nSeed, nUnknowns), (nSensitivity, nKnowns))?;
-        let unknowns = slice(unknowns, nUnknowns, "unknowns[]")?;
-        let knowns = slice(knowns, nKnowns, "knowns[]")?;
-        let seed = slice(seed, nSeed, "seed[]")?;
-        let sensitivity = slice_mut(sensitivity, nSensitivity, "sensitivity[]")?;
-        adjoint(i, unknowns, knowns, seed, sensitivity)
+        let (u, k, seed, out) = jacobian_arguments(
+            (unknowns, nUnknowns),
+            (knowns, nKnowns),
+            (seed, nSeed, nUnknowns),
+            (sensitivity, nSensitivity, nKnowns),
+        )?;
+        adjoint(i, u, k, seed, out)
     })
 }

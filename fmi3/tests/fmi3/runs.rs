@@ -132,4 +132,8 @@ fn model_exchange_sees_the_2_0_states_derivatives_and_indicators() {
     // The indicators that are 3.0 variables read the same values.
     let own = three.get(&[60, 61, 62]).unwrap();
     assert_eq!(own, [z3[0], z3[1], z3[3]]);
+    // Mixed with other variables in one call: each in its place.
+    let force = three.get(&[vr::MUSCLE_FORCE]).unwrap()[0];
+    let mixed = three.get(&[vr::MUSCLE_FORCE, 62, vr::TIME, 60]).unwrap();
+    assert_eq!(mixed, [force, z3[3], 0.0, z3[0]]);
 }
